@@ -100,7 +100,7 @@ class _Group(click.Group):
     """A group whose usage errors are one line, like every other input error; SIGINT,
     SIGTERM and SIGHUP stop a run cleanly (:func:`handarm_cli.studies.output.command_scope`)."""
 
-    def main(self, *args, **kwargs):  # type: ignore[override]
+    def main(self, *args, **kwargs):
         from handarm_cli.studies.output import command_scope
 
         kwargs["standalone_mode"] = False

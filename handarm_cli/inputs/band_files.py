@@ -117,9 +117,13 @@ def _envelope(doc: LocatedDocument, name: str) -> Envelope:
     """The :class:`Envelope` of a validated document."""
     data = doc.data
 
-    def arr(table: dict, key: str) -> np.ndarray | None:
-        return np.asarray(table[key], dtype=float) if key in table else None
+    def arr(table: dict, key: str) -> np.ndarray:
+        return np.asarray(table[key], dtype=float)
 
+    def optional(table: dict, key: str) -> np.ndarray | None:
+        return arr(table, key) if key in table else None
+
+    # the schema requires COLUMNS of every axis
     axes = {
         axis: EnvelopeAxis(
             frequency_hz=arr(t, "frequency_Hz"),
@@ -127,8 +131,8 @@ def _envelope(doc: LocatedDocument, name: str) -> Envelope:
             modulus_upper=arr(t, "modulus_upper_Ns_per_m"),
             phase_lower=arr(t, "phase_lower_deg"),
             phase_upper=arr(t, "phase_upper_deg"),
-            modulus_mean=arr(t, "modulus_mean_Ns_per_m"),
-            phase_mean=arr(t, "phase_mean_deg"),
+            modulus_mean=optional(t, "modulus_mean_Ns_per_m"),
+            phase_mean=optional(t, "phase_mean_deg"),
         )
         for axis, t in data["axes"].items()
     }
@@ -203,8 +207,8 @@ def load_envelope(path: str | Path) -> Envelope:
 def envelope_document(env: Envelope, sig: int = 6) -> dict[str, Any]:
     """The YAML document of an envelope (values rounded to ``sig`` significant digits)."""
 
-    def r(a: np.ndarray) -> list[float]:
-        return [json_number(v, sig) for v in a]  # finite: the envelope was validated
+    def r(a: np.ndarray) -> list[float | None]:
+        return [json_number(v, sig) for v in a]  # no None: the envelope was validated finite
 
     axes = {}
     for axis, e in env.axes.items():

@@ -20,6 +20,7 @@ from handarm_cli.inputs.validate import (
     Increasing,
     OneOf,
     Ordered,
+    Pattern,
     Reserved,
     Unique,
     first_problem,
@@ -231,8 +232,10 @@ _COMMON_CHECKS = (
     AtMost(("plot", "frequency_range_Hz"), "frequency_Hz"),
     AtMost(("feed_force_N",), "force_N"),
 )
-_NOUNS = {
-    "value_nouns": {("axes",): "axis", ("axes", "*"): "axis", ("figures", "*", "axis"): "axis"}
+_AXIS_VALUES: dict[Pattern, str] = {
+    ("axes",): "axis",
+    ("axes", "*"): "axis",
+    ("figures", "*", "axis"): "axis",
 }
 
 
@@ -268,7 +271,7 @@ EVALUATE = FileKind(
         Unique(("figures",), "id", "figure id"),
         Reserved(("figures", "*", "id"), BUILT_IN_FIGURES, "a figure the report draws itself"),
     ),
-    **_NOUNS,
+    value_nouns=_AXIS_VALUES,
 )
 
 GRIP_GRID_SCHEMA = {
@@ -322,7 +325,7 @@ SWEEP = FileKind(
     "a grip-force sweep config for 'handarm sweep' (configs/sweeps/*.yaml)",
     _sweep_schema,
     checks=(*_COMMON_CHECKS, *under(("grip_force_N",), GRIP_GRID_CHECKS)),
-    **_NOUNS,
+    value_nouns=_AXIS_VALUES,
 )
 
 # --- command-line options ------------------------------------------------------------------

@@ -168,7 +168,7 @@ def beams(doc: LocatedDocument, u: Units, spec: dict, path: KeyPath):
         length = u.si("length", br["length"], (*p, "length"))
         ref = br["reference_frequency_Hz"]
         if ref == "pinned-pinned":
-            omega1 = beam.pinned_pinned_fundamental_rad_s(ei, rho, length)
+            omega1 = float(beam.pinned_pinned_fundamental_rad_s(ei, rho, length))
             auto.append(
                 f"branch {br['name']}: omega_1 of Eq. (2) = pinned-pinned fundamental of the "
                 f"bare beam = {fixed(omega1 / (2 * np.pi), 2)} Hz"

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from handarm_cli.inputs.validate import FileKind, published, validate
+from handarm_cli.inputs.validate import FileKind, Pattern, published, validate
 from handarm_cli.inputs.yamlio import read_yaml
 from handarm_cli.mechanics.model import AXES
 
@@ -102,7 +102,7 @@ def _table2_schema() -> dict[str, Any]:
     )
 
 
-_VERDICT = {
+_VERDICT: dict[str, Any] = {
     "type": "object",
     "additionalProperties": False,
     "properties": {
@@ -141,7 +141,7 @@ def _verdicts_schema() -> dict[str, Any]:
     )
 
 
-_AXIS_KEYS = {("models", "*", "*"): "axis"}
+_AXIS_KEYS: dict[Pattern, str] = {("models", "*", "*"): "axis"}
 TABLE2 = FileKind(
     "table2",
     "the paper's Table 2 as transcribed (configs/paper/table2.yaml)",

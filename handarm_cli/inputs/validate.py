@@ -28,7 +28,7 @@ import math
 import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 import jsonschema
 
@@ -122,7 +122,7 @@ def _expected(schema: Any) -> str:
         return " or ".join(_expected(s) for s in schema["anyOf"])
     t = schema.get("type")
     if isinstance(t, list):
-        return " or ".join(_TYPE_WORDS.get(x, x) for x in t)
+        return " or ".join(_TYPE_WORDS.get(x, str(x)) for x in t)
     return _TYPE_WORDS.get(t, "a value") if t else "a value"
 
 
@@ -300,13 +300,23 @@ def _check_problem(data: Any, kind: FileKind) -> Problem | None:
     return None
 
 
+def _keyword(err: jsonschema.ValidationError) -> str:
+    # iter_errors names the keyword of every error it yields; the type allows it unset
+    return err.validator if isinstance(err.validator, str) else ""
+
+
+def _subschema(err: jsonschema.ValidationError) -> Mapping[str, Any]:
+    # the schema holding the failed keyword; a bare true/false schema has no keywords to show
+    return err.schema if isinstance(err.schema, Mapping) else {}
+
+
 def _priority(err: jsonschema.ValidationError) -> tuple[int, int, int]:
     # Errors under if/then/else count last: their condition may hold only vacuously (an axis
     # without 'structure' matches every 'if'). Then an unknown key before a missing one (a
     # typo causes both), then the shallowest.
     conditional = int(any(p in ("then", "else") for p in err.absolute_schema_path))
-    kind = {"additionalProperties": 0, "required": 1, "dependentRequired": 1}.get(err.validator, 2)
-    return conditional, kind, len(err.absolute_path)
+    rank = {"additionalProperties": 0, "required": 1, "dependentRequired": 1}
+    return conditional, rank.get(_keyword(err), 2), len(err.absolute_path)
 
 
 def _leaf(err: jsonschema.ValidationError) -> jsonschema.ValidationError:
@@ -331,7 +341,7 @@ def _schema_problem(data: Any, kind: FileKind) -> Problem | None:
     err = min(errors, key=_priority)
     path = tuple(err.absolute_path)
     if err.validator == "additionalProperties" and isinstance(err.instance, dict):
-        allowed = list((err.schema.get("properties") or {}).keys())
+        allowed = list((_subschema(err).get("properties") or {}).keys())
         extra = [k for k in err.instance if k not in allowed]
         if extra:
             key = extra[0]
@@ -354,7 +364,9 @@ def _describe(err: jsonschema.ValidationError, kind: FileKind, path: KeyPath) ->
 
 
 def _message(err: jsonschema.ValidationError, kind: FileKind, path: KeyPath) -> str:
-    v, want, got, schema = err.validator, err.validator_value, err.instance, err.schema
+    # iter_errors sets the keyword's value and the instance (any JSON value) on every error
+    want, got = cast(Any, err.validator_value), cast(Any, err.instance)
+    v, schema = _keyword(err), _subschema(err)
     unit = _unit(path)
     simple = {
         "minimum": f"must be >= {human(want, 12)}{unit}, got {show(got)}",
@@ -383,13 +395,13 @@ def _message(err: jsonschema.ValidationError, kind: FileKind, path: KeyPath) -> 
     if v == "enum":
         near = nearest(got, [str(w) for w in want])
         guess = f"did you mean {show(near)}? " if near is not None else ""
-        noun = _lookup(kind.value_nouns, path)
-        if noun is None:
+        value_noun = _lookup(kind.value_nouns, path)
+        if value_noun is None:
             return f"{show(got)} is not one of: {_names(want)}" + (
                 f" ({guess[:-1]})" if guess else ""
             )
-        noun = noun.format(key=path[-1] if path else "")
-        return f"unknown {noun} {show(got)} ({guess}valid: {_names(want)})"
+        value_noun = value_noun.format(key=path[-1] if path else "")
+        return f"unknown {value_noun} {show(got)} ({guess}valid: {_names(want)})"
     if v in ("type", "anyOf", "oneOf"):
         # a document's own title names the file kind, not what is expected of it
         want_text = _expected(schema if path else {k: x for k, x in schema.items() if k != "title"})
@@ -409,5 +421,5 @@ def _message(err: jsonschema.ValidationError, kind: FileKind, path: KeyPath) -> 
     return err.message
 
 
-def _titled(schema: dict[str, Any]) -> str:
+def _titled(schema: Mapping[str, Any]) -> str:
     return f" (expected {schema['title']})" if "title" in schema else ""

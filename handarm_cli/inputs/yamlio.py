@@ -52,6 +52,9 @@ class _Loader(yaml.SafeLoader):
         self.depth = 0
         self.alias_nodes = 0
         self.open_anchors: set[str] = set()
+        # values each composed node stands for, by id(): every node stays alive in the tree
+        # (or in the anchors) until composition ends, so no id is reused meanwhile
+        self.node_sizes: dict[int, int] = {}
 
     def _refuse(self, event: Any, message: str) -> SpecError:
         return SpecError(self.file, "", message, event.start_mark.line + 1)
@@ -66,7 +69,7 @@ class _Loader(yaml.SafeLoader):
                 )  # fmt: skip
             named = self.anchors.get(event.anchor)
             if named is not None:
-                self.alias_nodes += getattr(named, "handarm_size", 1)
+                self.alias_nodes += self.node_sizes.get(id(named), 1)
                 if self.alias_nodes > self.max_alias_nodes:
                     raise self._refuse(
                         event, f"aliases stand for more than {self.max_alias_nodes:,} values "
@@ -91,8 +94,16 @@ class _Loader(yaml.SafeLoader):
                 self.open_anchors.discard(anchor)
             if collection:
                 self.depth -= 1
-        node.handarm_size = 1 + _children_size(node)
+        self.node_sizes[id(node)] = 1 + self._children_size(node)
         return node
+
+    def _children_size(self, node: yaml.Node | None) -> int:
+        size = self.node_sizes.get
+        if isinstance(node, yaml.SequenceNode):
+            return sum(size(id(c), 1) for c in node.value)
+        if isinstance(node, yaml.MappingNode):
+            return sum(size(id(k), 1) + size(id(v), 1) for k, v in node.value)
+        return 0
 
     def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
         # Python refuses int() of more than 4300 digits; far fewer are ever meant
@@ -117,16 +128,6 @@ def _short(text: str, limit_chars: int = 24) -> str:
     if len(text) <= limit_chars:
         return text
     return f"{text[:10]}...{text[-6:]} ({len(text)} digits)"
-
-
-def _children_size(node: Any) -> int:
-    if isinstance(node, yaml.SequenceNode):
-        return sum(getattr(c, "handarm_size", 1) for c in node.value)
-    if isinstance(node, yaml.MappingNode):
-        return sum(
-            getattr(k, "handarm_size", 1) + getattr(v, "handarm_size", 1) for k, v in node.value
-        )
-    return 0
 
 
 _Loader.add_constructor("tag:yaml.org,2002:int", _Loader.construct_yaml_int)

@@ -61,7 +61,7 @@ class Glove:
 def glove_impedance(frequency_hz: npt.ArrayLike, stiffness: float, damping: float) -> ComplexArray:
     """``Z_g = c_g + k_g / (j w)`` (N s/m) of the palm material at ``frequency_hz`` (Hz)."""
     w = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
-    return damping + stiffness / (1j * w)
+    return np.asarray(damping + stiffness / (1j * w), dtype=np.complex128)
 
 
 def transmissibility(

@@ -13,6 +13,7 @@ runs the defaults on both. A config's ``models:`` list takes bundled ids too
 
 from __future__ import annotations
 
+import functools
 import glob
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -131,6 +132,14 @@ def data_file(doc: LocatedDocument, base: Path, path: KeyPath) -> Path | None:
     return p
 
 
+def required_data_file(doc: LocatedDocument, base: Path, path: KeyPath) -> Path:
+    """The data file named at ``path``, a key the schema requires (:func:`data_file`)."""
+    p = data_file(doc, base, path)
+    if p is None:
+        raise doc.error(path, "missing: a data file is required here")
+    return p
+
+
 def bundled_models() -> dict[str, Path]:
     """The bundled models: id (the file's stem) -> file (``configs/models/``)."""
     return {f.stem: f for f in bundled_model_files()}
@@ -181,7 +190,7 @@ def model_files(doc: LocatedDocument, base: Path) -> tuple[Path, ...]:
                     ("models", i),
                     f"model file not found: {pattern!r} (nor is it a bundled model id{guess})",
                 )
-            recorded_name(p, p.name, lambda m, i=i: doc.error(("models", i), m))
+            recorded_name(p, p.name, functools.partial(doc.error, ("models", i)))
             if p.resolve() not in seen:
                 seen.add(p.resolve())
                 files.append(p)

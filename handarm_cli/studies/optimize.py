@@ -149,12 +149,20 @@ def polish(problem: BoxProblem, x0: np.ndarray, maxiter: int) -> tuple[np.ndarra
             return np.hstack([_jacobian(problem.constraints, z[:n]), np.zeros((probe.shape[1], 1))])
 
         cons.append({"type": "ineq", "fun": g, "jac": g_jac})
+
+    def height(z: np.ndarray) -> float:  # the epigraph variable t, minimised
+        return z[n]
+
+    def height_jac(z: np.ndarray) -> np.ndarray:
+        return np.eye(n + 1)[n]
+
     z0 = np.append(x0, float(np.max(comps(np.append(x0, 0.0)))))
     bounds = [*zip(problem.lower, problem.upper, strict=True), (None, None)]
-    res = minimize(
-        lambda z: z[n],
+    # scipy-stubs type a constraint's fun as scalar; SLSQP takes these vector-valued ones
+    res = minimize(  # type: ignore[call-overload]
+        height,
         z0,
-        jac=lambda z: np.eye(n + 1)[n],
+        jac=height_jac,
         method="SLSQP",
         bounds=bounds,
         constraints=cons,

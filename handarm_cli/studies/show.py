@@ -111,7 +111,7 @@ def library(files: list[Path]) -> tuple[list[str], list[str]]:
         dof = "/".join(str(a.n_dof) if a.n_dof else "dist." for a in m.axes.values())
         grip = "yes" if m.grip_dependent else "no"
         rows.append((m.id, ",".join(m.axes), dof, grip, m.name, m.source))
-    rows = [tuple(printable(c) for c in r) for r in rows]  # no control characters to a terminal
-    widths = [max(len(r[i]) for r in rows) for i in range(5)]
-    lines = ["  ".join(r[i].ljust(widths[i]) for i in range(5)) + "  " + r[5] for r in rows]
+    shown = [tuple(printable(c) for c in r) for r in rows]  # no control characters to a terminal
+    widths = [max(len(r[i]) for r in shown) for i in range(5)]
+    lines = ["  ".join(r[i].ljust(widths[i]) for i in range(5)) + "  " + r[5] for r in shown]
     return lines, [printable(s) for s in skipped]

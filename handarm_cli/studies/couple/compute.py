@@ -213,7 +213,8 @@ def total(
     complete = set(AXES) <= set(present) and not lines_missing
     a_hv = float(ex.vibration_total_value([o.weighted_acceleration_m_s2 for o in outcomes]))
     palm = [o.palm_weighted_acceleration_m_s2 for o in outcomes]
-    palm_a_hv = float(ex.vibration_total_value(palm)) if all(p is not None for p in palm) else None
+    known = [p for p in palm if p is not None]
+    palm_a_hv = float(ex.vibration_total_value(known)) if len(known) == len(palm) else None
     notes = []
     missing_axes = [a for a in AXES if a not in present]
     if missing_axes:
@@ -357,12 +358,12 @@ def reference_errors(
         for t in totals:
             if t.hand not in models:
                 continue
-            r = next(
+            rt = next(
                 (x for x in totals if (x.tool, x.hand, x.glove) == (t.tool, ref, t.glove)), None
             )
-            if r is not None and r.covers_tool and r.axes == t.axes and r.a_hv_m_s2 > 0:
+            if rt is not None and rt.covers_tool and rt.axes == t.axes and rt.a_hv_m_s2 > 0:
                 out.append(ReferenceError(t.tool, t.hand, ref, "total", t.a_hv_m_s2,
-                                          r.a_hv_m_s2, t.glove))  # fmt: skip
+                                          rt.a_hv_m_s2, t.glove))  # fmt: skip
     return out
 
 

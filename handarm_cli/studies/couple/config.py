@@ -7,6 +7,7 @@ hands (model files, bundled model ids, reference envelopes) and gloves.
 
 from __future__ import annotations
 
+import functools
 import glob
 from dataclasses import dataclass
 from pathlib import Path
@@ -192,20 +193,20 @@ def load_couple_config(
         path_text, base = str(path), Path(path).resolve().parent
     validate(doc, COUPLE)
     data = doc.data
-    files = {k: resolve(doc, base, k, bundled=k == "models") for k in ("tools", "models", "gloves")}
+    found = {k: resolve(doc, base, k, bundled=k == "models") for k in ("tools", "models", "gloves")}
     for key, name in (("tools", "tools"), ("models", "models"), ("gloves", "gloves")):
-        within_limit(len(files[key]), name, f"{key[:-1]} files",
-                     lambda m, key=key: doc.error((key,), m))  # fmt: skip
-    pairs = len(files["tools"]) * (len(files["models"]) + 1) * (len(files["gloves"]) + 1)
+        within_limit(len(found[key]), name, f"{key[:-1]} files",
+                     functools.partial(doc.error, (key,)))  # fmt: skip
+    pairs = len(found["tools"]) * (len(found["models"]) + 1) * (len(found["gloves"]) + 1)
     within_limit(pairs, "couple_pairs", "tool x hand x glove combinations",
                  lambda m: doc.error((), m))  # fmt: skip
-    tools = load_tools(files["tools"])
-    hands = load_hands(files["models"])
+    tools = load_tools(found["tools"])
+    hands = load_hands(found["models"])
     gloves: tuple[Any, ...] = ()
-    if files["gloves"]:
+    if found["gloves"]:
         from handarm_cli.inputs.glove_spec import load_gloves
 
-        gloves = load_gloves(files["gloves"])
+        gloves = load_gloves(found["gloves"])
     return CoupleConfig(
         file=path_text,
         tools=tools,

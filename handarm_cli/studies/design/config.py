@@ -7,6 +7,7 @@ entries into :class:`~handarm_cli.studies.design.problem.Variable` objects in SI
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -64,7 +65,7 @@ def _search_limits(doc: LocatedDocument) -> None:
     for key, noun in (("restarts", "restarts"), ("popsize", "starts per parameter (popsize)"),
                       ("maxiter", "iterations (maxiter)")):  # fmt: skip
         value = int(opt.get(key, default(f"fit_{key}")))
-        within_limit(value, f"fit_{key}", noun, lambda m, key=key: doc.error(("optimizer", key), m))
+        within_limit(value, f"fit_{key}", noun, functools.partial(doc.error, ("optimizer", key)))
     last = int(opt.get("seed", default("fit_seed"))) + int(
         opt.get("restarts", default("fit_restarts"))
     )

@@ -99,6 +99,26 @@ def check_misprint(
     return MisprintCheck(hyp, printed, tuple(rows_printed), tuple(table2_rows([r1], table2)))
 
 
+def _misprint_checks(
+    models: dict[str, HandArmModel],
+    table2: dict | None,
+    config: EvaluationConfig,
+    rows: list[Table2Row],
+    results: list[AxisResult],
+) -> tuple[MisprintCheck, ...]:
+    """:func:`check_misprint` of each hypothesis of Table 2 (none without it) whose model and
+    axis are part of this evaluation."""
+    if table2 is None:
+        return ()
+    return tuple(
+        check_misprint(
+            models, h, table2, config, [t for t in rows if (t.model, t.axis) == (h.model, h.axis)]
+        )
+        for h in table2.get("hypotheses", [])
+        if any((r.model, r.axis) == (h.model, h.axis) for r in results)
+    )
+
+
 def run_evaluation(config: EvaluationConfig) -> Evaluation:
     """Analyse and score every model and axis the config names (no files written).
 
@@ -148,14 +168,7 @@ def run_evaluation(config: EvaluationConfig) -> Evaluation:
         (r.model, r.axis): score_axis(by_id[r.model], r, envelope, settings, config.grip_force_n)
         for r in results
     }
-    misprints = tuple(
-        check_misprint(
-            by_id, h, table2, config, [t for t in rows if (t.model, t.axis) == (h.model, h.axis)]
-        )
-        for h in (table2 or {}).get("hypotheses", [])
-        # a hypothesis is checked where its model and axis are part of this evaluation
-        if any((r.model, r.axis) == (h.model, h.axis) for r in results)
-    )
+    misprints = _misprint_checks(by_id, table2, config, rows, results)
     return Evaluation(
         config,
         models,

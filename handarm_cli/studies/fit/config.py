@@ -8,6 +8,7 @@ target DPMI.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,10 +30,10 @@ from handarm_cli.studies.config_common import (
     Origin,
     check_frequency_count,
     config_name,
-    data_file,
     frequency_grid,
     output_folder,
     output_origin,
+    required_data_file,
     within_limit,
 )
 from handarm_cli.studies.fit import target as targets
@@ -79,10 +80,10 @@ def _target(doc: LocatedDocument, base: Path, f: np.ndarray) -> tuple[FitTarget,
     tgt = doc.data["target"]
     axis = tgt.get("axis", default("fit_axis"))
     if "reference" in tgt:
-        env = load_envelope(data_file(doc, base, ("target", "reference")))
+        env = load_envelope(required_data_file(doc, base, ("target", "reference")))
         return targets.reference_target(env, axis, f, tgt["reference"], doc.error), env
     if "model" in tgt:
-        model = load_model(data_file(doc, base, ("target", "model")))
+        model = load_model(required_data_file(doc, base, ("target", "model")))
         grips = tgt.get("grip_force_N", default("grip_force_N"))
         return targets.model_target(model, axis, f, grips, doc.error), None
     meas = tgt["measured"]
@@ -93,7 +94,7 @@ def _target(doc: LocatedDocument, base: Path, f: np.ndarray) -> tuple[FitTarget,
         else [("target", "measured")]
     )
     tables = [
-        (e["file"], *load_measured(data_file(doc, base, p)))
+        (e["file"], *load_measured(required_data_file(doc, base, p)))
         for e, p in zip(entries, paths, strict=True)
     ]
     grips = [e["grip_force_N"] for e in entries] if isinstance(meas, list) else None
@@ -219,7 +220,7 @@ def _check_target_count(doc: LocatedDocument) -> None:
     for key in ("grip_force_N", "measured"):
         if isinstance(tgt.get(key), list):
             within_limit(len(tgt[key]), "grip_points", "targets",
-                         lambda m, key=key: doc.error(("target", key), m))  # fmt: skip
+                         functools.partial(doc.error, ("target", key)))  # fmt: skip
 
 
 _NOUNS = {"restarts": "restarts", "popsize": "starts per parameter (popsize)",

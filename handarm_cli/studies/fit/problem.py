@@ -14,6 +14,7 @@ docs/fit.md describes both.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal, overload
 
 import numpy as np
 
@@ -154,7 +155,7 @@ def objective_terms(z: np.ndarray, target: FitTarget) -> tuple[np.ndarray, np.nd
     return np.mean(dm**2, axis=(-2, -1)), np.mean(dp**2, axis=(-2, -1))
 
 
-def objective(x_log: np.ndarray, problem: FitProblem, target: FitTarget) -> np.ndarray:
+def objective(x_log: np.ndarray, problem: FitProblem, target: FitTarget) -> np.ndarray | float:
     """The weighted error of parameter sets (N,) or (N, S); returns a scalar or (S,)."""
     em, ep = objective_terms(model_dpmi(x_log, problem, target), target)
     j = problem.modulus_weight * em + problem.phase_weight * ep
@@ -190,6 +191,18 @@ def _log_chain_rule(
     return LN10 * np.concatenate(parts, axis=-1)
 
 
+@overload
+def residuals(
+    x_log: np.ndarray, problem: FitProblem, target: FitTarget, jacobian: Literal[False] = ...
+) -> tuple[np.ndarray, None]: ...
+@overload
+def residuals(
+    x_log: np.ndarray, problem: FitProblem, target: FitTarget, jacobian: Literal[True]
+) -> tuple[np.ndarray, np.ndarray]: ...
+@overload
+def residuals(
+    x_log: np.ndarray, problem: FitProblem, target: FitTarget, jacobian: bool
+) -> tuple[np.ndarray, np.ndarray | None]: ...
 def residuals(
     x_log: np.ndarray, problem: FitProblem, target: FitTarget, jacobian: bool = False
 ) -> tuple[np.ndarray, np.ndarray | None]:
@@ -270,6 +283,18 @@ def objective_gradient(
     return float(np.sum(r**2)), 2.0 * (r[0] @ jac[0])
 
 
+@overload
+def constraints(
+    x_log: np.ndarray, problem: FitProblem, grips: np.ndarray, jacobian: Literal[False] = ...
+) -> tuple[np.ndarray, None]: ...
+@overload
+def constraints(
+    x_log: np.ndarray, problem: FitProblem, grips: np.ndarray, jacobian: Literal[True]
+) -> tuple[np.ndarray, np.ndarray]: ...
+@overload
+def constraints(
+    x_log: np.ndarray, problem: FitProblem, grips: np.ndarray, jacobian: bool
+) -> tuple[np.ndarray, np.ndarray | None]: ...
 def constraints(
     x_log: np.ndarray, problem: FitProblem, grips: np.ndarray, jacobian: bool = False
 ) -> tuple[np.ndarray, np.ndarray | None]:

@@ -287,7 +287,8 @@ def polish(x0: np.ndarray, problem: FitProblem, target: FitTarget, maxiter: int)
                 "jac": lambda x: constraints(x, problem, grips, jacobian=True)[1][0],
             }
         )
-    res = minimize(
+    # scipy-stubs type a constraint's fun as scalar; SLSQP takes this vector-valued one
+    res = minimize(  # type: ignore[call-overload]
         objective_gradient,
         x0,
         args=(problem, target),
@@ -332,22 +333,23 @@ def run_once(
     x0 = screen(problem, target, seed, max(popsize * problem.n_params, 2 * POLISH_STARTS))
     x, cost = descend(x0, problem, target, DESCENT_ITERATIONS)
     starts = _distinct(x, np.argsort(cost, kind="stable"), problem, POLISH_STARTS)
-    best, best_key = None, None
+    polished = []
     evaluations = x.shape[1] * (DESCENT_ITERATIONS + 1)
     for i in starts:
         res = polish(x[:, i], problem, target, maxiter)
         evaluations += res.nfev
         viol = float(violation(res.x, problem, grips)[0])
         key = (viol > FEASIBLE_TOL, viol if viol > FEASIBLE_TOL else 0.0, float(res.fun))
-        if best_key is None or key < best_key:
-            best, best_key = res, key
-    xb = np.asarray(best.x, dtype=float)
+        polished.append((key, res))
+    # the first of equal keys, as the starts come best first (there is always one start)
+    best = min(polished, key=lambda kr: kr[0])[1]
+    xb = np.asarray(best.x, dtype=np.float64)
     ms = margins(xb, problem, target.grip_force_n)
     em, ep = objective_terms(model_dpmi(xb, problem, target), target)
     return FitRun(
         seed=seed,
         x_log=xb,
-        objective=objective(xb, problem, target),
+        objective=float(objective(xb, problem, target)),
         modulus_error=float(em[0]),
         phase_error=float(ep[0]),
         feasible=all(mm.met for mm in ms),

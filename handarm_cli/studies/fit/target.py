@@ -9,7 +9,7 @@ Nothing is extrapolated: a fit frequency outside the target's range is an error,
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +32,7 @@ def _inside(f: np.ndarray, lo: float, hi: float) -> bool:
     return bool(f[0] >= lo * (1 - RANGE_RTOL) and f[-1] <= hi * (1 + RANGE_RTOL))
 
 
-def _forces(grips: Sequence[float]) -> str:
+def _forces(grips: Iterable[float]) -> str:
     return ", ".join(human(g, 6) for g in grips)
 
 

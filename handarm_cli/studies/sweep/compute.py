@@ -7,7 +7,7 @@ once only for a model without grip dependence, whose results are then flat along
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,7 +48,7 @@ class SweepResult:
         return self.impedance_pass & self.static_pass & self.modes_pass
 
 
-def _pad(rows: list[tuple[float | None, ...]]) -> np.ndarray:
+def _pad(rows: Sequence[tuple[float | None, ...]]) -> np.ndarray:
     n = max((len(r) for r in rows), default=0)
     out = np.full((len(rows), n), np.nan)
     for i, r in enumerate(rows):
@@ -97,12 +97,12 @@ def sweep_axis(
     g = np.asarray(grip_force_n, dtype=float)
     f = np.asarray(frequency_hz, dtype=float)
     z = mechanics_dpmi(am.mechanics, f, g)
-    centres = None
-    z_centres = None
+    band = None  # the envelope axis, its third-octave centres and their DPMI per grip force
     env_axis = envelope.axes.get(axis) if envelope is not None else None
     if env_axis is not None:
         centres = third_octave_centres(*env_axis.range_hz)
         z_centres = mechanics_dpmi(am.mechanics, centres, g if am.grip_dependent else g[:1])
+        band = env_axis, centres, z_centres
     # the same per-grip analysis as 'evaluate', so the numbers are identical by construction
     # the same per-grip analysis as 'evaluate', so the numbers are identical by construction;
     # without grip dependence one grip force says it all and the rows are repeated
@@ -114,8 +114,9 @@ def sweep_axis(
         freqs.append(r.modal.natural_frequencies_hz)
         ratios.append(r.modal.damping_ratios)
         defl.append(np.nan if r.static_deflection_m is None else r.static_deflection_m * 1e3)
-        if env_axis is not None:
-            imp = impedance_criterion(centres, z_centres[i], env_axis, settings)
+        if band is not None:
+            band_axis, centres, z_centres = band
+            imp = impedance_criterion(centres, z_centres[i], band_axis, settings)
             mod_in.append(imp.modulus_in_band_fraction)
             ph_in.append(imp.phase_in_band_fraction)
             imp_ok.append(imp.passed)
