@@ -34,9 +34,11 @@ bench: $(STAMP)
 docs: $(STAMP)
 	$(BIN)/python docs/generate.py
 
+# ruff over everything; mypy type-checks handarm_cli as configured in pyproject.toml
 lint: $(STAMP)
 	$(BIN)/ruff check handarm_cli tests bench docs
 	$(BIN)/ruff format --check handarm_cli tests bench docs
+	$(BIN)/mypy
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info .pytest_cache .ruff_cache reports/all

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import fields
+from dataclasses import Field, fields
 from types import MappingProxyType
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -28,6 +28,8 @@ class Frozen:
 
     _arrays: tuple[str, ...] = ()
     _mappings: tuple[str, ...] = ()
+    # set by @dataclass on every subclass (an annotation only: no attribute here)
+    __dataclass_fields__: ClassVar[dict[str, Field[Any]]]
 
     def __post_init__(self) -> None:
         for name in self._arrays:
@@ -39,7 +41,7 @@ class Frozen:
 
     def _key(self) -> tuple[Any, ...]:
         out: list[Any] = []
-        for f in fields(self):  # type: ignore[arg-type]
+        for f in fields(self):
             v = getattr(self, f.name)
             if isinstance(v, np.ndarray):
                 out.append((v.shape, v.tobytes()))

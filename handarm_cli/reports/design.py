@@ -90,7 +90,7 @@ def landscape_job(run: Any, doc: dict[str, Any], land: Landscape) -> FigureJob:
             if obj == "worst"
             else doc["optimum"]["a_hv_m_s2"][obj]
         )
-        args = (
+        curve_args = (
             _axis(doc, idx[0]),
             axes_file[0],
             curves,
@@ -102,13 +102,13 @@ def landscape_job(run: Any, doc: dict[str, Any], land: Landscape) -> FigureJob:
             _limit_label(doc),
             title,
         )
-        return FigureJob("landscape", dp.landscape_curve_figure, args,
+        return FigureJob("landscape", dp.landscape_curve_figure, curve_args,
                          size_in=dp.curve_figure_size(len(curves), title))  # fmt: skip
     chosen = chosen_hand(doc)
     maps = [("worst a_hv over the complete hands", land.worst_a_hv_m_s2),
             (f"a_hv with {plain_text(labels[chosen])}",
              land.a_hv_m_s2[..., p.hand_ids.index(chosen)])]  # fmt: skip
-    args = (
+    map_args = (
         _axis(doc, idx[0]),
         _axis(doc, idx[1]),
         axes_file[0],
@@ -120,7 +120,7 @@ def landscape_job(run: Any, doc: dict[str, Any], land: Landscape) -> FigureJob:
         _limit_label(doc),
         title,
     )
-    return FigureJob("landscape", dp.landscape_map_figure, args,
+    return FigureJob("landscape", dp.landscape_map_figure, map_args,
                      size_in=dp.map_figure_size(title))  # fmt: skip
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal, TypedDict
 
 import numpy as np
 
@@ -40,17 +40,31 @@ from handarm_cli.reports.theme import (
 )
 
 if TYPE_CHECKING:
+    from matplotlib.artist import Artist
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
 MAP_PANEL_IN = 3.3
 CURVE_PANEL_IN = 3.4
 ROW_IN = 0.2
+
+
+class PointLook(TypedDict):
+    """Line2D keywords of a marked point drawn without a line."""
+
+    marker: str
+    color: str
+    markerfacecolor: str
+    markersize: float
+    markeredgewidth: float
+    linestyle: Literal["none"]
+
+
 #: Baseline and optimum markers, the same in every figure of the report.
-BASELINE_LOOK = {"marker": "o", "color": "#000000", "markerfacecolor": "white", "markersize": 7,
-                 "markeredgewidth": 1.5, "linestyle": "none"}  # fmt: skip
-OPTIMUM_LOOK = {"marker": "*", "color": "#000000", "markerfacecolor": "#FFFFFF",
-                "markersize": 13, "markeredgewidth": 1.5, "linestyle": "none"}  # fmt: skip
+BASELINE_LOOK = PointLook(marker="o", color="#000000", markerfacecolor="white", markersize=7,
+                          markeredgewidth=1.5, linestyle="none")  # fmt: skip
+OPTIMUM_LOOK = PointLook(marker="*", color="#000000", markerfacecolor="#FFFFFF", markersize=13,
+                         markeredgewidth=1.5, linestyle="none")  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -88,7 +102,7 @@ def _log_axis(ax: Axes, which: str, axis: Axis, narrow: bool = False) -> None:
     if narrow or majors.size < 2:  # narrow panels, or bounds within one 1-2-5 step: label them
         ticks = sparse_log_ticks(lo, hi) if narrow else np.union1d(majors, [lo, hi])
         target = ax.xaxis if which == "x" else ax.yaxis
-        target.set_major_locator(FixedLocator(ticks))
+        target.set_major_locator(FixedLocator(ticks.tolist()))
         target.set_minor_locator(NullLocator())
         target.set_major_formatter(plain_log_formatter())
     else:
@@ -107,7 +121,7 @@ def _points_legend(fig: Figure, extra: Sequence[tuple[Any, str]] = ()) -> None:
     bottom_legend(fig, handles, labels, 4)
 
 
-def _mark(ax: Axes, point: Sequence[float], look: dict[str, Any], zorder: float,
+def _mark(ax: Axes, point: Sequence[float], look: PointLook, zorder: float,
           bounds: Sequence[tuple[float, float]]) -> None:  # fmt: skip
     """A marker drawn whole even on a bound (over the frame), left out outside the bounds (the
     report says so): never part of the layout."""
@@ -244,7 +258,7 @@ def landscape_curve_figure(
     log_ticks(ax, "y", lo, hi)
     ax.set_ylabel("a_hv (m/s\u00b2)", fontsize=LABEL_PT)
     finish_axes(ax)
-    handles = [
+    handles: list[Artist] = [
         Line2D([], [], color="#000000", linewidth=2.4),
         Line2D([], [], **BASELINE_LOOK),
         Line2D([], [], **OPTIMUM_LOOK),

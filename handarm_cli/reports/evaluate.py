@@ -229,9 +229,9 @@ def figure_jobs(ev: Any) -> list[FigureJob]:
         for r in ev.results
     ]
     title = f"Static deflection under {human(ev.config.feed_force_n, 6)} N feed force"
-    args = (entries, styles, ev.settings.max_deflection_mm, title, labels)
+    chart_args = (entries, styles, ev.settings.max_deflection_mm, title, labels)
     size = deflection_chart_size(entries)
-    jobs.append(FigureJob("static-deflection", deflection_chart, args, size_in=size))
+    jobs.append(FigureJob("static-deflection", deflection_chart, chart_args, size_in=size))
     return jobs
 
 

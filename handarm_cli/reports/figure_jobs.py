@@ -21,7 +21,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 
 @dataclass(frozen=True)
@@ -70,7 +70,7 @@ def worker_count(n_jobs: int) -> int:
     return max(1, min(cores, n_jobs))
 
 
-def _start_method() -> str:
+def _start_method() -> Literal["fork", "spawn"]:
     """``fork`` on Linux unless a non-daemon thread runs, else ``spawn``.
 
     fork starts a worker in milliseconds, with the imports done and the figure data shared
@@ -192,7 +192,9 @@ class FigureRun:
                 self.close()
 
     def _start(self, n: int) -> None:
-        ctx = multiprocessing.get_context(_start_method())
+        # a literal method each: get_context(str) is typed as the base class, which has no Process
+        fork = _start_method() == "fork"
+        ctx = multiprocessing.get_context("fork") if fork else multiprocessing.get_context("spawn")
         # the queue lives as long as the run: a spawned worker unpickles it after start()
         self._events = ctx.Queue()
         jobs = list(self.jobs.values())

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from handarm_cli.reports.plot_parts import finish_axes, log_frequency_axis
+from handarm_cli.reports.plot_parts import figure_of, finish_axes, log_frequency_axis
 from handarm_cli.reports.theme import FONT_PT, LABEL_PT, PALETTE, TITLE_PT, new_figure
 
 if TYPE_CHECKING:
@@ -86,7 +86,7 @@ def parameter_spread_figure(
         fig = new_figure(7.0, 0.9 + 0.28 * len(names))
         ax = fig.subplots()
     else:
-        fig = ax.get_figure()
+        fig = figure_of(ax)
     y = np.arange(len(names))[::-1]
     lo = np.array([s[0] / s[1] if s[1] > 0 else np.nan for s in spreads])
     hi = np.array([s[2] / s[1] if s[1] > 0 else np.nan for s in spreads])

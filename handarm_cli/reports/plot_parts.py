@@ -35,6 +35,16 @@ NICE = (1.0, 2.0, 5.0)
 GRIP_LABEL = "Grip force $F_G$ (N)"
 
 
+def figure_of(ax: Axes) -> Figure:
+    """The figure that holds ``ax`` (the reports draw no subfigures)."""
+    from matplotlib.figure import Figure
+
+    fig = ax.get_figure()
+    if not isinstance(fig, Figure):
+        raise TypeError(f"the axes are not drawn in a figure of their own: {fig!r}")
+    return fig
+
+
 def plain_log_formatter() -> Any:
     """Tick labels such as 0.1, 1, 10, 100, 1000 instead of powers of ten."""
     from matplotlib.ticker import FuncFormatter
@@ -164,7 +174,7 @@ def log_ticks(ax: Axes, which: str, lo: float, hi: float, minor_grid: bool = Tru
 
     axis = ax.xaxis if which == "x" else ax.yaxis
     major, minor = log_tick_positions(lo, hi)
-    axis.set_major_locator(FixedLocator(major))
+    axis.set_major_locator(FixedLocator(major.tolist()))
     axis.set_minor_locator(NullLocator())
     axis.set_major_formatter(plain_log_formatter())
     axis.set_minor_formatter(NullFormatter())
@@ -382,7 +392,7 @@ def decimate(
     col = np.clip(((u - u[0]) / span * n_cols).astype(int), 0, n_cols - 1)
     starts = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])
     keep = [0, n - 1]
-    for a, b in zip(starts, np.r_[starts[1:], n], strict=True):
+    for a, b in zip(starts.tolist(), np.r_[starts[1:], n].tolist(), strict=True):
         seg = y[a:b]
         ok = np.isfinite(seg)
         if ok.any():

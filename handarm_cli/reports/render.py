@@ -131,7 +131,7 @@ def _fetcher(weasyprint: Any, before: Callable[[str], None]) -> Any:
     """WeasyPrint's URL fetcher, calling ``before(url)`` first (e.g. to wait for a figure)."""
     base = getattr(weasyprint, "URLFetcher", None)
     if base is not None:  # newer WeasyPrint: a fetcher object
-
+        # the base class is looked up at run time (only newer WeasyPrint has it, untyped)
         class Fetcher(base):  # type: ignore[misc, valid-type]
             def fetch(self, url: str, headers: Any = None) -> Any:
                 before(url)

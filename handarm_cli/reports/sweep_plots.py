@@ -18,6 +18,7 @@ from handarm_cli.reports.plot_parts import (
     cell_edges,
     check_frequency_range,
     decimate,
+    figure_of,
     finish_axes,
     grip_axis,
     grip_vector,
@@ -314,7 +315,7 @@ def deflection_vs_grip_figure(
         )
         ax = fig.subplots()
     else:
-        fig = ax.get_figure()
+        fig = figure_of(ax)
     i = decimate(g, drawn)
     (line,) = ax.plot(
         g[i],
@@ -391,10 +392,11 @@ def _draw_fractions(
         "zorder": 3,
     }
     lines = []
-    for y, style in (
-        (100.0 * m_frac, {"color": PALETTE[0], "marker": "o"}),
-        (100.0 * p_frac, {"color": PALETTE[1], "marker": "s", "linestyle": "--"}),
-    ):
+    styles: tuple[dict[str, Any], ...] = (  # Line2D keywords of each line, beside the common
+        {"color": PALETTE[0], "marker": "o"},
+        {"color": PALETTE[1], "marker": "s", "linestyle": "--"},
+    )
+    for y, style in zip((100.0 * m_frac, 100.0 * p_frac), styles, strict=True):
         i = decimate(g, y)
         lines += ax.plot(g[i], y[i], markevery=marker_indices(y[i]), **style, **common)
     h_mod, h_ph = lines

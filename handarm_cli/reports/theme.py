@@ -18,6 +18,7 @@ from handarm_cli.formatting import subscript_axes
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
+    from matplotlib.typing import RcKeyType
 
 #: Okabe-Ito colours used for models, most distinct first. Yellow (#F0E442) is left out (too
 #: light on white) and so is black, which is reserved for the limits of the reference range.
@@ -73,7 +74,7 @@ SVG_RASTER_DPI = 100
 #: The one rc context of every figure: a fixed hash salt makes SVG ids (and so the bytes)
 #: reproducible; text as paths renders the same without the fonts installed; no automatic
 #: layout, so a figure laid out once (:func:`lay_out`) keeps that layout in every format.
-RC: dict[str, Any] = {
+RC: dict[RcKeyType, Any] = {
     "svg.hashsalt": SVG_HASHSALT,
     "svg.fonttype": "path",
     "figure.autolayout": False,
@@ -226,14 +227,18 @@ def write_png(fig: Figure, path: Path) -> None:
     out a mask.
     """
     import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
+    canvas = fig.canvas
+    if not isinstance(canvas, FigureCanvasAgg):
+        raise TypeError("write_png draws a figure of new_figure(), on its Agg canvas")
     dpi = fig.dpi
     if dpi != PNG_DPI:
         fig.set_dpi(PNG_DPI)
     try:
-        fig.canvas.draw()
-        rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+        canvas.draw()
+        rgb = np.asarray(canvas.buffer_rgba())[..., :3]
     finally:
         if dpi != PNG_DPI:
             fig.set_dpi(dpi)

@@ -158,8 +158,9 @@ def polish(problem: BoxProblem, x0: np.ndarray, maxiter: int) -> tuple[np.ndarra
 
     z0 = np.append(x0, float(np.max(comps(np.append(x0, 0.0)))))
     bounds = [*zip(problem.lower, problem.upper, strict=True), (None, None)]
-    # scipy-stubs type a constraint's fun as scalar; SLSQP takes these vector-valued ones
-    res = minimize(  # type: ignore[call-overload]
+    # scipy-stubs type a constraint's fun as scalar; SLSQP takes these vector-valued ones (no
+    # scipy-stubs on Python 3.10: nothing to ignore there)
+    res = minimize(  # type: ignore[call-overload, unused-ignore]
         height,
         z0,
         jac=height_jac,

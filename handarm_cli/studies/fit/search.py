@@ -287,8 +287,9 @@ def polish(x0: np.ndarray, problem: FitProblem, target: FitTarget, maxiter: int)
                 "jac": lambda x: constraints(x, problem, grips, jacobian=True)[1][0],
             }
         )
-    # scipy-stubs type a constraint's fun as scalar; SLSQP takes this vector-valued one
-    res = minimize(  # type: ignore[call-overload]
+    # scipy-stubs type a constraint's fun as scalar; SLSQP takes this vector-valued one (no
+    # scipy-stubs on Python 3.10: nothing to ignore there)
+    res = minimize(  # type: ignore[call-overload, unused-ignore]
         objective_gradient,
         x0,
         args=(problem, target),
