@@ -41,5 +41,5 @@ lint: $(STAMP)
 	$(BIN)/mypy
 
 clean:
-	rm -rf $(VENV) build dist *.egg-info .pytest_cache .ruff_cache reports/all
+	rm -rf $(VENV) build dist *.egg-info .pytest_cache .ruff_cache .mypy_cache reports/all
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +
