@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import fields
+from dataclasses import Field, fields
 from types import MappingProxyType
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -28,6 +28,8 @@ class Frozen:
 
     _arrays: tuple[str, ...] = ()
     _mappings: tuple[str, ...] = ()
+    # set by @dataclass on every subclass (an annotation only: no attribute here)
+    __dataclass_fields__: ClassVar[dict[str, Field[Any]]]
 
     def __post_init__(self) -> None:
         for name in self._arrays:
@@ -39,7 +41,7 @@ class Frozen:
 
     def _key(self) -> tuple[Any, ...]:
         out: list[Any] = []
-        for f in fields(self):  # type: ignore[arg-type]
+        for f in fields(self):
             v = getattr(self, f.name)
             if isinstance(v, np.ndarray):
                 out.append((v.shape, v.tobytes()))
@@ -52,7 +54,7 @@ class Frozen:
     def __eq__(self, other: object) -> bool:
         if type(other) is not type(self):
             return NotImplemented
-        return self._key() == other._key()  # type: ignore[attr-defined]
+        return self._key() == other._key()
 
     def __hash__(self) -> int:
         return hash((type(self).__name__, self._key()))
