@@ -146,9 +146,13 @@ def main() -> None:
 
     Reproduces and extends Rakheja et al. (2002), J. Sound Vib. 249(1): driving-point
     mechanical impedance (DPMI), natural frequencies and damping ratios, and static deflection
-    under a feed force, for any model written as a YAML spec (docs/model-spec.md).
+    under a feed force, for any model written as a YAML spec (docs/model-spec.md). Sweeps
+    grip force, fits chains to a target DPMI, couples hand models to tools and gloves for
+    handle vibration and daily exposure (ISO 5349-1), and designs isolated handles.
 
+    \b
     Start with:  handarm evaluate configs/all.yaml
+                 handarm couple configs/couple/demo.yaml
     """
 
 

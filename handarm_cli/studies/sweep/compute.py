@@ -103,7 +103,6 @@ def sweep_axis(
         centres = third_octave_centres(*env_axis.range_hz)
         z_centres = mechanics_dpmi(am.mechanics, centres, g if am.grip_dependent else g[:1])
         band = env_axis, centres, z_centres
-    # the same per-grip analysis as 'evaluate', so the numbers are identical by construction
     # the same per-grip analysis as 'evaluate', so the numbers are identical by construction;
     # without grip dependence one grip force says it all and the rows are repeated
     grips = g if am.grip_dependent else g[:1]
