@@ -477,83 +477,6 @@ def show(model: str, grip_force: float, feed_force: float) -> None:
         click.echo(line)
 
 
-@main.group(short_help="Build or check reference envelopes (criterion 1).")
-def reference() -> None:
-    """Reference envelopes (criterion 1): build a stand-in band, or check a file."""
-
-
-@reference.command("build", short_help="Build a band around models' DPMI.")
-@click.option(
-    "--model",
-    "model_refs",
-    multiple=True,
-    help="Model id or file (repeat); default: iso10068-3dof and iso10068-4dof.",
-)
-@_default_option(
-    "--tol",
-    "tol",
-    "reference_band_tol",
-    "Relative widening of the modulus band: lower = min/(1+tol), upper = max*(1+tol).",
-)
-@_default_option(
-    "--tol-deg", "tol_deg", "reference_band_tol_deg", "Widening of the phase band (deg)."
-)
-@_default_option("--from", "low_hz", "reference_band_Hz", "Lowest frequency (Hz).", index=0)
-@_default_option("--to", "high_hz", "reference_band_Hz", "Highest frequency (Hz).", index=1)
-@_default_option("--grip-force", "grip_force", "grip_force_N", "Grip force (N).")
-@click.option(
-    "--out",
-    "out_file",
-    type=click.Path(dir_okay=False, path_type=Path),
-    required=True,
-    help="The envelope YAML to write.",
-)
-def reference_build(
-    model_refs: tuple[str, ...],
-    tol: float,
-    tol_deg: float,
-    low_hz: float,
-    high_hz: float,
-    grip_force: float,
-    out_file: Path,
-) -> None:
-    """Build a band around models' DPMI at one-third-octave centres and write it as YAML.
-
-    The file is written whole, and never over a file that reference build did not write."""
-    from handarm_cli.studies.band import build_reference
-
-    options = {"--tol": tol, "--tol-deg": tol_deg, "--from": low_hz, "--to": high_hz,
-               "--grip-force": grip_force}  # fmt: skip
-    try:
-        refs = model_refs or ("iso10068-3dof", "iso10068-4dof")
-        _, env = build_reference(refs, [_resolve_model(r) for r in refs], options, out_file)
-    except SpecError as err:
-        _fail(err)
-    n_rows = len(next(iter(env.axes.values())).frequency_hz)
-    _say(f"wrote {out_file} ({', '.join(env.axes)}; {n_rows} frequencies)")
-
-
-@reference.command("check", short_help="Load and summarise an envelope file.")
-@click.argument("file", type=click.Path(path_type=Path))
-@_limit_option
-def reference_check(file: Path, limit_texts: tuple[str, ...]) -> None:
-    """Load a reference envelope file (YAML or CSV) and summarise it, or say what is wrong."""
-    from handarm_cli.formatting import hz_range
-    from handarm_cli.inputs.band_files import load_envelope
-
-    try:
-        with _study(limit_texts):
-            env = load_envelope(file)
-    except SpecError as err:
-        _fail(err)
-    click.echo(printable(f"{env.name}: {env.provenance}"))
-    for axis, e in env.axes.items():
-        click.echo(
-            f"  {axis}: {e.frequency_hz.size} rows, {hz_range(*e.range_hz)}"
-            + (", with mean" if e.has_mean else ", no mean (band centre used)")
-        )
-
-
 @main.command(short_help="Print the JSON Schema of an input file kind (default: model).")
 @click.argument("kind", required=False, default="model")
 @click.option("--list", "list_kinds", is_flag=True, help="Name the file kinds and stop.")
@@ -587,15 +510,16 @@ def defaults(show_limits: bool) -> None:
     click.echo(limits_table() if show_limits else markdown_table(), nl=False)
 
 
-if __name__ == "__main__":  # pragma: no cover
-    main()
-
-
-def _register_study_commands() -> None:
+def _register_commands() -> None:
     from handarm_cli.cli_couple import couple_cmd, design_cmd
+    from handarm_cli.cli_reference import reference
 
     main.add_command(couple_cmd)
     main.add_command(design_cmd)
+    main.add_command(reference)
 
 
-_register_study_commands()
+_register_commands()
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

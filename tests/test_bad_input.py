@@ -21,36 +21,13 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner, Result
+from hostile import CHAIN, GRIP_CHAIN, PREFIX, once, write
 
 from handarm_cli.cli import main
 
 # ---------------------------------------------------------------------------------------------
 # Valid inputs that the bad cases are derived from
 # ---------------------------------------------------------------------------------------------
-
-CHAIN = """\
-id: test-chain
-name: A three-d.o.f. chain
-units: {mass: kg, stiffness: kN/m, damping: N*s/m}
-axes:
-  xh:
-    structure: chain
-    mass: [0.0125, 0.281, 2.3]
-    stiffness: [101, 11.5, 1.33]
-    damping: [209, 65.3, 70]
-"""
-
-GRIP_CHAIN = """\
-id: test-grip
-units: {mass: kg, stiffness: kN/m, damping: N*s/m, stiffness_per_grip: N/m/N}
-axes:
-  xh:
-    structure: chain
-    mass: [0.0012, 0.175, 4.1]
-    stiffness: [0.1, 0.1, 13.2]
-    damping: [761, 37.8, 0.8]
-    stiffness_per_grip: [0.1, 0.1, 4]
-"""
 
 FREE_CHAIN = """\
 id: test-free
@@ -105,21 +82,6 @@ grip_force_N: 25
 feed_force_N: 50
 frequency: {start_Hz: 10, stop_Hz: 500, points: 20}
 """
-
-PREFIX = "handarm: error: "
-
-
-def variant(base: str, old: str, new: str) -> str:
-    """``base`` with ``old`` replaced by ``new``; ``old`` must occur exactly once."""
-    assert base.count(old) == 1, f"test bug: {old!r} occurs {base.count(old)} times"
-    return base.replace(old, new)
-
-
-def write(folder: Path, name: str, text: str) -> Path:
-    path = folder / name
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text, encoding="utf-8")
-    return path
 
 
 def evaluate(tmp_path: Path, config: Path, *extra: str) -> tuple[Result, Path]:
@@ -220,9 +182,9 @@ def test_base_models_are_valid(tmp_path: Path, model: str) -> None:
     ("text", "line"),
     [
         # the bracket opens on line 7; PyYAML notices on line 8 (the next key)
-        (variant(CHAIN, "[0.0125, 0.281, 2.3]", "[0.0125, 0.281, 2.3"), {7, 8}),
-        (variant(CHAIN, "units: {mass: kg,", "units: {mass: kg,,, ["), 3),
-        (variant(CHAIN, "    damping: [209, 65.3, 70]", "   damping: [209, 65.3, 70]"), 9),
+        (once(CHAIN, "[0.0125, 0.281, 2.3]", "[0.0125, 0.281, 2.3"), {7, 8}),
+        (once(CHAIN, "units: {mass: kg,", "units: {mass: kg,,, ["), 3),
+        (once(CHAIN, "    damping: [209, 65.3, 70]", "   damping: [209, 65.3, 70]"), 9),
     ],
     ids=["unclosed-bracket", "broken-flow-mapping", "bad-indent"],
 )
@@ -232,7 +194,7 @@ def test_malformed_yaml_model(tmp_path: Path, text: str, line: int | set[int]) -
 
 
 def test_malformed_yaml_config(tmp_path: Path) -> None:
-    result, out = run_config(tmp_path, variant(CONFIG, "axes: [xh]", "axes: [xh"))
+    result, out = run_config(tmp_path, once(CONFIG, "axes: [xh]", "axes: [xh"))
     assert_bad(result, out, "eval.yaml", None, "malformed YAML", line={2, 3})
     assert re.search(r"eval\.yaml:\d+: ", result.stderr), result.stderr
 
@@ -260,19 +222,19 @@ def test_empty_config_file(tmp_path: Path, text: str) -> None:
 
 def test_missing_units_block(tmp_path: Path) -> None:
     result, out = run_model(
-        tmp_path, variant(CHAIN, "units: {mass: kg, stiffness: kN/m, damping: N*s/m}\n", "")
+        tmp_path, once(CHAIN, "units: {mass: kg, stiffness: kN/m, damping: N*s/m}\n", "")
     )
     assert_bad(result, out, "model.yaml", None, "missing", "'units'")
 
 
 def test_missing_unit_for_used_quantity(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, ", damping: N*s/m}", "}"))
+    result, out = run_model(tmp_path, once(CHAIN, ", damping: N*s/m}", "}"))
     assert_bad(result, out, "model.yaml", "units", "missing", "damping", "N*s/m")
 
 
 @pytest.mark.parametrize("unit", ["kN/mm", "lbf/in"])
 def test_unknown_unit(tmp_path: Path, unit: str) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, "stiffness: kN/m", f"stiffness: {unit}"))
+    result, out = run_model(tmp_path, once(CHAIN, "stiffness: kN/m", f"stiffness: {unit}"))
     rest = assert_bad(result, out, "model.yaml", "units.stiffness", unit)
     for spelling in ("N/m", "kN/m", "N/mm", "MN/m"):
         assert spelling in rest, (spelling, rest)
@@ -293,7 +255,7 @@ def test_unknown_unit(tmp_path: Path, unit: str) -> None:
     ids=["stiffness", "mass", "damping"],
 )
 def test_negative_value(tmp_path: Path, old: str, new: str, path: str) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, old, new))
+    result, out = run_model(tmp_path, once(CHAIN, old, new))
     assert_bad(result, out, "model.yaml", path, ">= 0")
 
 
@@ -307,7 +269,7 @@ def test_negative_value(tmp_path: Path, old: str, new: str, path: str) -> None:
     ids=["nan-stiffness", "inf-mass", "NaN-damping"],
 )
 def test_non_finite_value(tmp_path: Path, old: str, new: str, path: str) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, old, new))
+    result, out = run_model(tmp_path, once(CHAIN, old, new))
     assert_bad(result, out, "model.yaml", path, "finite")
 
 
@@ -321,7 +283,7 @@ def test_non_finite_value(tmp_path: Path, old: str, new: str, path: str) -> None
     ids=["word", "word-in-list", "quoted-number"],
 )
 def test_mass_is_a_string(tmp_path: Path, old: str, new: str, path: str, word: str) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, old, new))
+    result, out = run_model(tmp_path, once(CHAIN, old, new))
     assert_bad(result, out, "model.yaml", path, "expected", word)
 
 
@@ -331,59 +293,67 @@ def test_mass_is_a_string(tmp_path: Path, old: str, new: str, path: str, word: s
 
 
 def test_chain_with_too_few_stiffnesses(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, "[101, 11.5, 1.33]", "[101, 11.5]"))
+    result, out = run_model(tmp_path, once(CHAIN, "[101, 11.5, 1.33]", "[101, 11.5]"))
     assert_bad(result, out, "model.yaml", "axes.xh.stiffness", "has 2 values", "expected 3")
 
 
 def test_free_chain_with_n_stiffnesses(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(FREE_CHAIN, "[12.1, 111.9]", "[12.1, 111.9, 5]"))
+    result, out = run_model(tmp_path, once(FREE_CHAIN, "[12.1, 111.9]", "[12.1, 111.9, 5]"))
     assert_bad(result, out, "model.yaml", "axes.xh.stiffness", "has 3 values", "expected 2", "n-1")
 
 
 def test_free_chain_with_one_mass(tmp_path: Path) -> None:
-    text = variant(FREE_CHAIN, "[0.004, 0.063, 0.354]", "[0.004]")
+    text = once(FREE_CHAIN, "[0.004, 0.063, 0.354]", "[0.004]")
     result, out = run_model(tmp_path, text)
     assert_bad(result, out, "model.yaml", "axes.xh.mass", "at least 2 masses")
 
 
 def test_stiffness_per_grip_wrong_length(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(GRIP_CHAIN, "[0.1, 0.1, 4]", "[0.1, 4]"))
+    result, out = run_model(tmp_path, once(GRIP_CHAIN, "[0.1, 0.1, 4]", "[0.1, 4]"))
     assert_bad(
         result, out, "model.yaml", "axes.xh.stiffness_per_grip", "has 2 values", "expected 3"
     )
 
 
+def test_two_model_files_with_one_id(tmp_path: Path) -> None:
+    write(tmp_path, "model2.yaml", CHAIN)
+    config = once(CONFIG, "models: [model.yaml]", "models: [model.yaml, model2.yaml]")
+    result, out = run_config(tmp_path, config)
+    rest = assert_bad(result, out, "model2.yaml", "id", "duplicate model id 'test-chain'")
+    assert rest.endswith(f"(also in {tmp_path / 'model.yaml'})"), rest
+
+
 def test_unknown_structure(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, "structure: chain", "structure: springy"))
+    result, out = run_model(tmp_path, once(CHAIN, "structure: chain", "structure: springy"))
     rest = assert_bad(result, out, "model.yaml", "axes.xh.structure", "springy")
     for s in ("chain", "free-chain", "banded", "distributed-beams", "network"):
         assert s in rest, (s, rest)
 
 
 def test_unknown_axis_key(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, "  xh:\n", "  xx:\n"))
+    result, out = run_model(tmp_path, once(CHAIN, "  xh:\n", "  xx:\n"))
     assert_bad(result, out, "model.yaml", "axes.xx", "unknown axis", "xh, yh, zh")
 
 
 def test_unknown_top_level_key(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, "name: A", "colour: blue\nname: A"))
+    result, out = run_model(tmp_path, once(CHAIN, "name: A", "colour: blue\nname: A"))
     assert_bad(result, out, "model.yaml", None, "unknown key", "colour", "axes", "units")
 
 
 def test_unknown_key_in_axis(tmp_path: Path) -> None:
-    text = variant(CHAIN, "    structure: chain\n", "    structure: chain\n    masses: [1]\n")
+    text = once(CHAIN, "    structure: chain\n", "    structure: chain\n    masses: [1]\n")
     result, out = run_model(tmp_path, text)
     assert_bad(result, out, "model.yaml", None, "unknown key", "masses", "mass")
     assert "axes.xh" in result.stderr
 
 
 def test_unknown_top_level_key_is_located(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(CHAIN, "name: A", "colour: blue\nname: A"))
+    result, out = run_model(tmp_path, once(CHAIN, "name: A", "colour: blue\nname: A"))
     assert_bad(result, out, "model.yaml", "colour", "unknown key", line=2)
 
 
 def test_unknown_key_in_axis_is_located(tmp_path: Path) -> None:
-    text = variant(CHAIN, "    structure: chain\n", "    structure: chain\n    masses: [1]\n")
+    text = once(CHAIN, "    structure: chain\n", "    structure: chain\n    masses: [1]\n")
     result, out = run_model(tmp_path, text)
     assert_bad(result, out, "model.yaml", "axes.xh.masses", "unknown key", line=7)
 
@@ -405,25 +375,25 @@ def test_empty_axes(tmp_path: Path) -> None:
 # ---------------------------------------------------------------------------------------------
 
 DEGENERATE = {
-    "chain-handle-disconnected": variant(
-        variant(variant(CHAIN, "[0.0125, 0.281, 2.3]", "[0, 1]"), "[101, 11.5, 1.33]", "[0, 1]"),
+    "chain-handle-disconnected": once(
+        once(once(CHAIN, "[0.0125, 0.281, 2.3]", "[0, 1]"), "[101, 11.5, 1.33]", "[0, 1]"),
         "[209, 65.3, 70]",
         "[0, 1]",
     ),
-    "chain-all-zero": variant(
-        variant(variant(CHAIN, "[0.0125, 0.281, 2.3]", "[0]"), "[101, 11.5, 1.33]", "[0]"),
+    "chain-all-zero": once(
+        once(once(CHAIN, "[0.0125, 0.281, 2.3]", "[0]"), "[101, 11.5, 1.33]", "[0]"),
         "[209, 65.3, 70]",
         "[0]",
     ),
-    "free-chain-massless": variant(FREE_CHAIN, "[0.004, 0.063, 0.354]", "[0, 0, 0]"),
-    "network-massless": variant(
-        variant(NETWORK, "mass: 0.01", "mass: 0"),
+    "free-chain-massless": once(FREE_CHAIN, "[0.004, 0.063, 0.354]", "[0, 0, 0]"),
+    "network-massless": once(
+        once(NETWORK, "mass: 0.01", "mass: 0"),
         "      - {between: [arm, ground], stiffness: 10, damping: 20}\n",
         "",
     ).replace("mass: 2.0", "mass: 0"),
-    "network-null-element": variant(
-        variant(
-            variant(NETWORK, "mass: 2.0", "mass: 0"),
+    "network-null-element": once(
+        once(
+            once(NETWORK, "mass: 2.0", "mass: 0"),
             "[handle, arm], stiffness: 100, damping: 50",
             "[handle, arm], stiffness: 0, damping: 0",
         ),
@@ -446,12 +416,12 @@ def test_degenerate_mechanics(tmp_path: Path, model: str) -> None:
 
 
 def test_banded_bands_not_contiguous(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(BANDED, "[73, null]", "[80, null]"))
+    result, out = run_model(tmp_path, once(BANDED, "[73, null]", "[80, null]"))
     assert_bad(result, out, "model.yaml", "axes.xh.stages[1].band_Hz", "contiguous", "73")
 
 
 def test_banded_static_stage_missing(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(BANDED, "static_stage: I", "static_stage: III"))
+    result, out = run_model(tmp_path, once(BANDED, "static_stage: I", "static_stage: III"))
     assert_bad(result, out, "model.yaml", "axes.xh.static_stage", "III", "I, II")
 
 
@@ -461,7 +431,7 @@ def test_banded_static_stage_missing(tmp_path: Path) -> None:
 
 
 def test_network_element_unknown_dof(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(NETWORK, "[handle, arm]", "[handle, elbow]"))
+    result, out = run_model(tmp_path, once(NETWORK, "[handle, arm]", "[handle, elbow]"))
     assert_bad(
         result,
         out,
@@ -474,14 +444,14 @@ def test_network_element_unknown_dof(tmp_path: Path) -> None:
 
 
 def test_network_driving_dof_unknown(tmp_path: Path) -> None:
-    result, out = run_model(tmp_path, variant(NETWORK, "driving_dof: handle", "driving_dof: hand"))
+    result, out = run_model(tmp_path, once(NETWORK, "driving_dof: handle", "driving_dof: hand"))
     assert_bad(
         result, out, "model.yaml", "axes.xh.driving_dof", "unknown dof", "hand", "handle, arm"
     )
 
 
 def test_network_dof_with_mass_and_rotary_inertia(tmp_path: Path) -> None:
-    text = variant(NETWORK, "{name: arm, mass: 2.0}", "{name: arm, mass: 2.0, rotary_inertia: 1}")
+    text = once(NETWORK, "{name: arm, mass: 2.0}", "{name: arm, mass: 2.0, rotary_inertia: 1}")
     result, out = run_model(tmp_path, text)
     assert_bad(result, out, "model.yaml", "axes.xh.dofs[1]", "exactly one", "rotary_inertia")
 
@@ -502,24 +472,24 @@ def test_config_unknown_key(tmp_path: Path) -> None:
 
 
 def test_config_missing_models(tmp_path: Path) -> None:
-    result, out = run_config(tmp_path, variant(CONFIG, "models: [model.yaml]\n", ""))
+    result, out = run_config(tmp_path, once(CONFIG, "models: [model.yaml]\n", ""))
     assert_bad(result, out, "eval.yaml", None, "missing", "'models'")
 
 
 def test_config_names_missing_model_file(tmp_path: Path) -> None:
-    result, out = run_config(tmp_path, variant(CONFIG, "[model.yaml]", "[model.yaml, nope.yaml]"))
+    result, out = run_config(tmp_path, once(CONFIG, "[model.yaml]", "[model.yaml, nope.yaml]"))
     assert_bad(result, out, "eval.yaml", "models[1]", "not found", "nope.yaml")
 
 
 def test_config_glob_matches_nothing(tmp_path: Path) -> None:
-    result, out = run_config(tmp_path, variant(CONFIG, "[model.yaml]", "['none/*.yaml']"))
+    result, out = run_config(tmp_path, once(CONFIG, "[model.yaml]", "['none/*.yaml']"))
     assert_bad(result, out, "eval.yaml", "models[0]", "no model file matches", "none/*.yaml")
 
 
 def test_duplicate_model_ids(tmp_path: Path) -> None:
     write(tmp_path, "models/a.yaml", CHAIN)
-    write(tmp_path, "models/b.yaml", variant(CHAIN, "name: A three", "name: Another three"))
-    config = write(tmp_path, "eval.yaml", variant(CONFIG, "[model.yaml]", "['models/*.yaml']"))
+    write(tmp_path, "models/b.yaml", once(CHAIN, "name: A three", "name: Another three"))
+    config = write(tmp_path, "eval.yaml", once(CONFIG, "[model.yaml]", "['models/*.yaml']"))
     result, out = evaluate(tmp_path, config)
     rest = assert_bad(result, out, "b.yaml", "id", "duplicate", "test-chain")
     assert "a.yaml" in rest, rest
@@ -561,13 +531,13 @@ def test_duplicate_model_ids(tmp_path: Path) -> None:
     ],
 )
 def test_config_frequency(tmp_path: Path, frequency: str, path: str, words: list[str]) -> None:
-    text = variant(CONFIG, "{start_Hz: 10, stop_Hz: 500, points: 20}", frequency)
+    text = once(CONFIG, "{start_Hz: 10, stop_Hz: 500, points: 20}", frequency)
     result, out = run_config(tmp_path, text)
     assert_bad(result, out, "eval.yaml", path, *words)
 
 
 def test_config_unknown_axis(tmp_path: Path) -> None:
-    result, out = run_config(tmp_path, variant(CONFIG, "axes: [xh]", "axes: [xh, xx]"))
+    result, out = run_config(tmp_path, once(CONFIG, "axes: [xh]", "axes: [xh, xx]"))
     assert_bad(result, out, "eval.yaml", "axes[1]", "unknown axis", "xx", "xh, yh, zh")
 
 
@@ -582,7 +552,7 @@ def test_config_unknown_axis(tmp_path: Path) -> None:
     ids=["grip-negative", "feed-negative", "feed-nan", "grip-word"],
 )
 def test_config_force(tmp_path: Path, old: str, new: str, path: str, word: str) -> None:
-    result, out = run_config(tmp_path, variant(CONFIG, old, new))
+    result, out = run_config(tmp_path, once(CONFIG, old, new))
     assert_bad(result, out, "eval.yaml", path, word)
 
 
@@ -639,7 +609,7 @@ def test_earlier_report_is_kept(tmp_path: Path) -> None:
     for name, data in earlier.items():
         (out / name).parent.mkdir(parents=True, exist_ok=True)
         (out / name).write_bytes(data)
-    result, _ = run_model(tmp_path, variant(CHAIN, "stiffness: [101,", "stiffness: [-1,"))
+    result, _ = run_model(tmp_path, once(CHAIN, "stiffness: [101,", "stiffness: [-1,"))
     assert_bad(result, None, "model.yaml", "axes.xh.stiffness[0]", ">= 0")
     found = {p.relative_to(out).as_posix(): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     assert found == earlier
@@ -658,7 +628,7 @@ def test_show_unknown_model_id() -> None:
 
 
 def test_show_bad_model_file(tmp_path: Path) -> None:
-    model = write(tmp_path, "model.yaml", variant(CHAIN, "stiffness: [101,", "stiffness: [-1,"))
+    model = write(tmp_path, "model.yaml", once(CHAIN, "stiffness: [101,", "stiffness: [-1,"))
     result = CliRunner().invoke(main, ["show", str(model)])
     assert_bad(result, None, "model.yaml", "axes.xh.stiffness[0]", ">= 0")
 

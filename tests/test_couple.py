@@ -260,6 +260,37 @@ def test_bad_glove_files(tmp_path):
         assert not out.exists()
 
 
+def test_an_id_taken_twice_or_reserved_names_the_second_file(tmp_path):
+    """Tools, hands and gloves: two files with one id, or a reserved id, are refused with
+    the file at fault and the one that took the id first."""
+    cfg = write_study(tmp_path)
+    text = cfg.read_text()
+    (tmp_path / "tool2.yaml").write_text((tmp_path / "tool.yaml").read_text())
+    (tmp_path / "hand2.yaml").write_text(HAND)
+    (tmp_path / "none.yaml").write_text(HAND.replace("id: one-mass-hand", "id: none"))
+    glove = (
+        "id: g\nunits: {stiffness: N/m, damping: N*s/m}\naxes: {zh: {stiffness: 1, damping: 1}}\n"
+    )
+    (tmp_path / "g.yaml").write_text(glove)
+    (tmp_path / "g2.yaml").write_text(glove)
+    for old, new, file, message in (
+        ("tools: [tool.yaml]", "tools: [tool.yaml, tool2.yaml]", "tool2.yaml",
+         "id: duplicate tool id 'one-mass' (also in"),
+        ("models: [hand.yaml]", "models: [hand.yaml, hand2.yaml]", "hand2.yaml",
+         "id: duplicate hand id 'one-mass-hand' (also in"),
+        ("models: [hand.yaml]", "models: [none.yaml]", "none.yaml",
+         "id: 'none' is reserved for the tool alone"),
+        ("models: [hand.yaml]", "models: [hand.yaml]\ngloves: [g.yaml, g2.yaml]", "g2.yaml",
+         "id: duplicate glove id 'g' (also in"),
+    ):  # fmt: skip
+        cfg.write_text(text.replace(old, new, 1))
+        res, out = run(cfg, tmp_path)
+        line = res.stderr.strip()
+        assert res.exit_code == 2 and "\n" not in line and "Traceback" not in line, res.output
+        assert file in line and message in line, line
+        assert not out.exists()
+
+
 def test_hostile_inputs_of_the_new_kinds(tmp_path):
     """The shared reader and limits protect the tool, glove and couple files too."""
     cfg = write_study(tmp_path)

@@ -19,7 +19,7 @@ PKG = Path(__file__).resolve().parent.parent / "handarm_cli"
 
 LAYERS = ("base", "mechanics", "criteria", "inputs", "studies", "reports", "top")
 BASE = {"_version", "errors", "formatting", "defaults", "resources"}
-TOP = {"cli", "cli_couple", "api", "__init__", "__main__"}
+TOP = {"cli", "cli_couple", "cli_reference", "api", "__init__", "__main__"}
 
 # third-party modules and the only layers allowed to import them
 CONFINED = {

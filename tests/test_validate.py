@@ -19,6 +19,7 @@ import pytest
 import yaml
 from click.testing import CliRunner
 from conftest import CONFIGS, MODELS
+from hostile import CHAIN
 
 from handarm_cli import dpmi, load_model
 from handarm_cli.cli import main
@@ -67,16 +68,6 @@ def one_error(res) -> str:
 # Typos, in every kind
 # ---------------------------------------------------------------------------------------------
 
-CHAIN = """\
-id: typo
-units: {mass: kg, stiffness: kN/m, damping: N*s/m}
-axes:
-  xh:
-    structure: chain
-    mass: [0.0125, 0.281, 2.3]
-    stiffness: [101, 11.5, 1.33]
-    damping: [209, 65.3, 70]
-"""
 CSV_BAND = """\
 # name: t
 # provenance: hand-made for a test
@@ -144,7 +135,7 @@ def _once(text: str, old: str, new: str) -> str:
 # (id, runner, file named, key path, misspelt key, meant key, line)
 TYPOS = [
     ("model", lambda t: _model(t, _once(CHAIN, "damping: [", "dampng: [")), "m.yaml",
-     "axes.xh.dampng", "dampng", "damping", 8),
+     "axes.xh.dampng", "dampng", "damping", 9),
     ("evaluate", lambda t: _evaluate(t, "feed_forc_N: 50\n"), "e.yaml", "feed_forc_N",
      "feed_forc_N", "feed_force_N", 2),
     ("evaluate-criteria", lambda t: _evaluate(t, "criteria:\n  max_damping: 2\n"), "e.yaml",
@@ -198,7 +189,7 @@ def test_the_model_typo_of_issue_12():
     with pytest.raises(SpecError) as err:
         load_model_doc(doc)
     assert (
-        str(err.value) == "m.yaml:8: axes.xh.dampng: unknown key 'dampng' (did you mean 'damping'?)"
+        str(err.value) == "m.yaml:9: axes.xh.dampng: unknown key 'dampng' (did you mean 'damping'?)"
     )
 
 
@@ -570,7 +561,7 @@ def test_docs_list_the_rules_of_every_kind():
 def test_kind_hints_and_value_nouns(tmp_path):
     msg = one_error(_model(tmp_path, "- just a list\n"))
     assert msg.endswith("expected a mapping, got ['just a list'] (with keys id, units, axes)")
-    msg = one_error(_model(tmp_path, _once(CHAIN, "id: typo", "id: Typo Model")))
+    msg = one_error(_model(tmp_path, _once(CHAIN, "id: test-chain", "id: Typo Model")))
     assert msg.endswith("id: 'Typo Model' does not match ^[a-z0-9][a-z0-9._-]*$ "
                         "(lowercase letters, digits, '.', '_', '-')")  # fmt: skip
     msg = one_error(_model(tmp_path, _once(CHAIN, "stiffness: kN/m", "stiffness: kN/mm")))

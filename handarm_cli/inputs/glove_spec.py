@@ -9,9 +9,8 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from handarm_cli.errors import SpecError
 from handarm_cli.inputs.checks import AnyPositive, Magnitude
-from handarm_cli.inputs.ids import id_schema
+from handarm_cli.inputs.ids import id_schema, load_unique
 from handarm_cli.inputs.units import accepted, si_factor
 from handarm_cli.inputs.validate import FileKind, validate
 from handarm_cli.inputs.yamlio import LocatedDocument, read_yaml
@@ -106,14 +105,4 @@ def load_glove(path: str | Path) -> Glove:
 
 def load_gloves(paths: Iterable[str | Path]) -> tuple[Glove, ...]:
     """Load glove files in order; the same id in two files (or ``none``) is an error."""
-    out: list[Glove] = []
-    seen: dict[str, str] = {}
-    for p in paths:
-        g = load_glove(p)
-        if g.id == "none":
-            raise SpecError(str(p), "id", "'none' is reserved for the bare hand")
-        if g.id in seen:
-            raise SpecError(str(p), "id", f"duplicate glove id {g.id!r} (also in {seen[g.id]})")
-        seen[g.id] = str(p)
-        out.append(g)
-    return tuple(out)
+    return load_unique(paths, load_glove, "glove", {"none": "the bare hand"})

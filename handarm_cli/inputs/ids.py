@@ -12,9 +12,12 @@ characters (docs/safety.md). Code that names files from other text checks it wit
 from __future__ import annotations
 
 import re
-from typing import Any
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+from typing import Any, Protocol, TypeVar
 
 from handarm_cli.defaults import LIMITS
+from handarm_cli.errors import SpecError
 
 _FIRST = "a-z0-9"
 _REST = "a-z0-9._-"
@@ -55,3 +58,49 @@ def id_problem(value: Any) -> str | None:
     if not ID_RE.match(value):
         return f"{value!r} is not an id ({ID_WORDS})"
     return None
+
+
+class _HasId(Protocol):
+    @property
+    def id(self) -> str: ...
+
+
+_T = TypeVar("_T", bound=_HasId)
+
+
+def load_unique(
+    paths: Iterable[str | Path],
+    load: Callable[[str | Path], _T],
+    noun: str,
+    reserved: Mapping[str, str] | None = None,
+) -> tuple[_T, ...]:
+    """Load files in order with ``load``; the same id in two files is an error.
+
+    Parameters
+    ----------
+    paths : iterable of str or Path
+        The files.
+    load : callable
+        Reads, validates and builds one file's object (which has an ``id``).
+    noun : str
+        What the objects are, for the message ("model", "tool", "glove", "hand").
+    reserved : mapping of str to str, optional
+        Ids no file may take, with what each stands for ("none": "the bare hand").
+
+    Raises
+    ------
+    SpecError
+        Naming the second file with an id already taken, or a file with a reserved id.
+    """
+    items: list[_T] = []
+    seen: dict[str, str] = {}
+    for path in paths:
+        item = load(path)
+        if reserved and item.id in reserved:
+            raise SpecError(str(path), "id", f"{item.id!r} is reserved for {reserved[item.id]}")
+        if item.id in seen:
+            msg = f"duplicate {noun} id {item.id!r} (also in {seen[item.id]})"
+            raise SpecError(str(path), "id", msg)
+        seen[item.id] = str(path)
+        items.append(item)
+    return tuple(items)

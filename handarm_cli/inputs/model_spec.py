@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-from handarm_cli.errors import SpecError
+from handarm_cli.inputs.ids import load_unique
 from handarm_cli.inputs.model_build import Units, axis_mechanics
 from handarm_cli.inputs.model_schema import MODEL, json_schema
 from handarm_cli.inputs.validate import validate
@@ -112,12 +112,4 @@ def load_models(paths: Iterable[str | Path]) -> tuple[HandArmModel, ...]:
     paths : iterable of str or Path
         Model spec files.
     """
-    models: list[HandArmModel] = []
-    seen: dict[str, str] = {}
-    for path in paths:
-        m = load_model(path)
-        if m.id in seen:
-            raise SpecError(str(path), "id", f"duplicate model id {m.id!r} (also in {seen[m.id]})")
-        seen[m.id] = str(path)
-        models.append(m)
-    return tuple(models)
+    return load_unique(paths, load_model, "model")

@@ -14,9 +14,8 @@ from pathlib import Path
 from typing import Any
 
 from handarm_cli.defaults import LIMITS, limit
-from handarm_cli.errors import SpecError
 from handarm_cli.inputs.checks import AtMost, Check, Increasing, Magnitude, OneOf, SameLength
-from handarm_cli.inputs.ids import id_length, id_schema
+from handarm_cli.inputs.ids import id_length, id_schema, load_unique
 from handarm_cli.inputs.units import accepted, si_factor
 from handarm_cli.inputs.validate import FileKind, validate
 from handarm_cli.inputs.yamlio import LocatedDocument, read_yaml
@@ -296,13 +295,4 @@ def load_tool(path: str | Path) -> ToolModel:
 
 def load_tools(paths: Iterable[str | Path]) -> tuple[ToolModel, ...]:
     """Load tool files in order; the same id in two files is an error."""
-    tools: list[ToolModel] = []
-    seen: dict[str, str] = {}
-    for path in paths:
-        tool = load_tool(path)
-        if tool.id in seen:
-            msg = f"duplicate tool id {tool.id!r} (also in {seen[tool.id]})"
-            raise SpecError(str(path), "id", msg)
-        seen[tool.id] = str(path)
-        tools.append(tool)
-    return tuple(tools)
+    return load_unique(paths, load_tool, "tool")

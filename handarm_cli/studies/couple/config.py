@@ -13,10 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from handarm_cli.criteria.bands import Envelope
 from handarm_cli.errors import SpecError
 from handarm_cli.inputs.band_files import load_envelope
 from handarm_cli.inputs.couple_schema import COUPLE
+from handarm_cli.inputs.ids import load_unique
 from handarm_cli.inputs.model_spec import load_model
 from handarm_cli.inputs.tool_spec import load_tools
 from handarm_cli.inputs.validate import validate
@@ -89,23 +89,14 @@ def is_reference(path: Path) -> bool:
 
 def load_hands(paths: list[Path], labels: dict[str, str] | None = None) -> tuple[Hand, ...]:
     """Hands from model and reference files; ids must be unique (and not ``"none"``)."""
-    hands: list[Hand] = []
-    seen: dict[str, str] = {}
-    for p in paths:
-        if is_reference(p):
-            env: Envelope = load_envelope(p)
-            hand = reference_hand(env)
-        else:
-            m: HandArmModel = load_model(p)
-            label = (labels or {}).get(m.id) or m.short_name or m.name or m.id
-            hand = model_hand(m, label)
-        if hand.id == NO_HAND:
-            raise SpecError(str(p), "id", f"'{NO_HAND}' is reserved for the tool alone")
-        if hand.id in seen:
-            raise SpecError(str(p), "id", f"duplicate hand id {hand.id!r} (also {seen[hand.id]})")
-        seen[hand.id] = str(p)
-        hands.append(hand)
-    return tuple(hands)
+
+    def hand_of(p: str | Path) -> Hand:
+        if is_reference(Path(p)):
+            return reference_hand(load_envelope(p))
+        m: HandArmModel = load_model(p)
+        return model_hand(m, (labels or {}).get(m.id) or m.short_name or m.name or m.id)
+
+    return load_unique(paths, hand_of, "hand", {NO_HAND: "the tool alone"})
 
 
 def exposure_of(doc: LocatedDocument, tools: tuple[ToolModel, ...]) -> Exposure:

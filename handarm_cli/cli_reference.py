@@ -1,0 +1,92 @@
+"""The ``handarm reference`` commands: build a stand-in band around models' DPMI, or check an
+envelope file (criterion 1).
+
+Registered on the ``handarm`` group by :mod:`handarm_cli.cli`; the same contract: bad input is
+one line on stderr with exit status 2, and nothing is written.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from handarm_cli.cli import _default_option, _fail, _limit_option, _resolve_model, _say, _study
+from handarm_cli.errors import SpecError, printable
+
+
+@click.group(short_help="Build or check reference envelopes (criterion 1).")
+def reference() -> None:
+    """Reference envelopes (criterion 1): build a stand-in band, or check a file."""
+
+
+@reference.command("build", short_help="Build a band around models' DPMI.")
+@click.option(
+    "--model",
+    "model_refs",
+    multiple=True,
+    help="Model id or file (repeat); default: iso10068-3dof and iso10068-4dof.",
+)
+@_default_option(
+    "--tol",
+    "tol",
+    "reference_band_tol",
+    "Relative widening of the modulus band: lower = min/(1+tol), upper = max*(1+tol).",
+)
+@_default_option(
+    "--tol-deg", "tol_deg", "reference_band_tol_deg", "Widening of the phase band (deg)."
+)
+@_default_option("--from", "low_hz", "reference_band_Hz", "Lowest frequency (Hz).", index=0)
+@_default_option("--to", "high_hz", "reference_band_Hz", "Highest frequency (Hz).", index=1)
+@_default_option("--grip-force", "grip_force", "grip_force_N", "Grip force (N).")
+@click.option(
+    "--out",
+    "out_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="The envelope YAML to write.",
+)
+def reference_build(
+    model_refs: tuple[str, ...],
+    tol: float,
+    tol_deg: float,
+    low_hz: float,
+    high_hz: float,
+    grip_force: float,
+    out_file: Path,
+) -> None:
+    """Build a band around models' DPMI at one-third-octave centres and write it as YAML.
+
+    The file is written whole, and never over a file that reference build did not write."""
+    from handarm_cli.studies.band import build_reference
+
+    options = {"--tol": tol, "--tol-deg": tol_deg, "--from": low_hz, "--to": high_hz,
+               "--grip-force": grip_force}  # fmt: skip
+    try:
+        refs = model_refs or ("iso10068-3dof", "iso10068-4dof")
+        _, env = build_reference(refs, [_resolve_model(r) for r in refs], options, out_file)
+    except SpecError as err:
+        _fail(err)
+    n_rows = len(next(iter(env.axes.values())).frequency_hz)
+    _say(f"wrote {out_file} ({', '.join(env.axes)}; {n_rows} frequencies)")
+
+
+@reference.command("check", short_help="Load and summarise an envelope file.")
+@click.argument("file", type=click.Path(path_type=Path))
+@_limit_option
+def reference_check(file: Path, limit_texts: tuple[str, ...]) -> None:
+    """Load a reference envelope file (YAML or CSV) and summarise it, or say what is wrong."""
+    from handarm_cli.formatting import hz_range
+    from handarm_cli.inputs.band_files import load_envelope
+
+    try:
+        with _study(limit_texts):
+            env = load_envelope(file)
+    except SpecError as err:
+        _fail(err)
+    click.echo(printable(f"{env.name}: {env.provenance}"))
+    for axis, e in env.axes.items():
+        click.echo(
+            f"  {axis}: {e.frequency_hz.size} rows, {hz_range(*e.range_hz)}"
+            + (", with mean" if e.has_mean else ", no mean (band centre used)")
+        )
