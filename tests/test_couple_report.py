@@ -192,6 +192,23 @@ def test_screening_and_gloved_cells_equal_couple_json(page, doc):
     assert row[j : j + 2] == [human(t["a_hv_m_s2"]), human(t["palm_a_hv_m_s2"])]
 
 
+def test_a_partial_a_hv_is_named_in_the_gloved_chart_and_its_caption(page, doc):
+    """A hand whose gloved a_hv is partial (Miwa, Wood: axes missing) says so in the chart's
+    labels, and the caption explains it only for a tool that has one."""
+    from handarm_cli.reports.couple_plots import GlovedRow, gloved_chart
+
+    rows = [GlovedRow("whole", 1.0, 2.0, 0.5), GlovedRow("part", 1.0, 2.0, None, False)]
+    fig = gloved_chart([("g", rows)], "")
+    ticks = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert ticks == ["whole", "part (partial a_hv)"]
+    for tool in doc["tools"]:
+        partial = any(not t["complete"] for t in doc["totals"] if t["tool"] == tool["id"])
+        heading = f"{tool['id']}: a_hv with the gloves"
+        caption = page.split(heading, 1)[1].split("</figcaption>", 1)[0]
+        assert ("Partial a_hv" in caption) == partial, tool["id"]
+    assert any(not t["complete"] for t in doc["totals"])  # the bundled study has one
+
+
 def test_size_of_the_bundled_gloves_study(gloves):
     """The issue: well under 5 MB for 3 tools x 13 hands x 4 glove states (2.0 MB measured)."""
     assert (gloves / "index.html").stat().st_size < 3.0e6

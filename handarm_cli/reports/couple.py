@@ -194,7 +194,7 @@ def _gloved_job(run: Any, tool: Any, effects: Any, labels: dict[str, str]) -> Fi
     panels = []
     for g in run.gloves:
         rows = [GlovedRow(plain_text(labels[e.hand]), e.bare_a_hv_m_s2, e.handle_a_hv_m_s2,
-                          e.palm_a_hv_m_s2)
+                          e.palm_a_hv_m_s2, e.complete)
                 for e in effects if (e.tool, e.glove) == (tool.id, g.id)]  # fmt: skip
         panels.append((plain_text(g.id), rows))
     title = f"{plain_text(tool.id)}: a_hv bare-handed and with each glove"
@@ -309,6 +309,10 @@ def _glove_info(run: Any) -> list[dict[str, Any]]:
     ]  # fmt: skip
 
 
+#: The gloved chart's caption, when a hand's value there is partial.
+_PARTIAL = ' "Partial a_hv": axes or lines left out (as hatched in the a_hv chart).'
+
+
 def _glove_sections(
     run: Any, labels: dict[str, str], svgs: Mapping[str, str] | None,
     src: Callable[[str], str], stems: set[str],
@@ -343,7 +347,9 @@ def _glove_sections(
             "id": t.id, "gloves": glove_ids,
             "figure": _figure(stem, "a_hv per hand: bare-handed at the handle (open circle), "
                               "with the glove at the handle (square; where ISO 5349 measures) "
-                              "and at the palm (triangle; information).", svgs, src),
+                              "and at the palm (triangle; information)."
+                              + _PARTIAL * any(not e.complete for e in effects if e.tool == t.id),
+                              svgs, src),
             "rows": gloved_rows(effects, t.id, glove_ids, labels),
         })  # fmt: skip
     return {"screening": screening, "gloved": gloved}

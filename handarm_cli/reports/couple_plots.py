@@ -16,9 +16,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from handarm_cli.reports.plot_parts import (
-    bottom_legend,
     decimate,
+    dot,
+    dot_legend,
     finish_axes,
+    finish_figure,
     legend_height,
     log_frequency_axis,
     log_ticks,
@@ -200,10 +202,7 @@ def spectra_figure(rows: Sequence[SpectraRow], looks: Mapping[str, Look], title:
             ax.set_title(f"({letter}) {AXIS_TEXT.get(row.axis, row.axis)}: handle {what}",
                          loc="left", fontsize=LABEL_PT)  # fmt: skip
             finish_axes(ax)
-    bottom_legend(fig, handles, labels, LEGEND_COLUMNS)
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+    return finish_figure(fig, handles, labels, LEGEND_COLUMNS, title)
 
 
 @dataclass(frozen=True)
@@ -357,20 +356,19 @@ def transmissibility_figure(
                      fontsize=LABEL_PT)  # fmt: skip
         finish_axes(ax)
     axs[0].set_ylabel("Transmissibility TR (palm / handle)", fontsize=LABEL_PT)
-    bottom_legend(fig, handles, labels, LEGEND_COLUMNS)
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+    return finish_figure(fig, handles, labels, LEGEND_COLUMNS, title)
 
 
 @dataclass(frozen=True)
 class GlovedRow:
-    """One hand with one glove: a_hv bare, gloved at the handle and gloved at the palm (m/s^2)."""
+    """One hand with one glove: a_hv bare, gloved at the handle and gloved at the palm (m/s^2);
+    ``complete``: every value is a total over three axes and every line (else it is partial)."""
 
     label: str
     bare: float
     handle: float
     palm: float | None
+    complete: bool = True
 
 
 #: Markers and colours of the three values of the gloved chart (bare, handle, palm).
@@ -404,7 +402,6 @@ def gloved_chart(
         7 in wide; a dot chart per glove sharing the hand axis, x: a_hv (m/s^2) from 0; a grey
         segment joins each hand's bare value to its gloved palm value.
     """
-    from matplotlib.lines import Line2D
 
     n = max((len(rows) for _, rows in panels), default=0)
     fig = new_figure(*gloved_chart_size(n, title))
@@ -426,11 +423,9 @@ def gloved_chart(
                 linewidth=1.0,
                 zorder=2,
             )
-            for v, (marker, colour, _) in zip(values, GLOVED_LOOK, strict=True):
+            for v, look in zip(values, GLOVED_LOOK, strict=True):
                 if v is not None:
-                    ax.plot([v], [yi], marker=marker, color=colour, markersize=5,
-                            linestyle="none", markerfacecolor="white" if marker == "o"
-                            else colour, zorder=3)  # fmt: skip
+                    dot(ax, v, yi, look)
         ax.set_xlim(0.0, top * 1.1 or 1.0)
         ax.set_ylim(-0.7, max(len(rows), 1) - 0.3)
         ax.set_title(name, loc="left", fontsize=LABEL_PT)
@@ -440,20 +435,6 @@ def gloved_chart(
     if panels:
         rows = panels[0][1]
         axs[0].set_yticks(np.arange(len(rows))[::-1])
-        axs[0].set_yticklabels([r.label for r in rows], fontsize=FONT_PT)
-    handles = [
-        Line2D(
-            [],
-            [],
-            marker=m,
-            color=c,
-            linestyle="none",
-            markersize=5,
-            markerfacecolor="white" if m == "o" else c,
-        )
-        for m, c, _ in GLOVED_LOOK
-    ]
-    bottom_legend(fig, handles, [t for _, _, t in GLOVED_LOOK], 3)
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+        axs[0].set_yticklabels([r.label if r.complete else f"{r.label} (partial a_hv)"
+                                for r in rows], fontsize=FONT_PT)  # fmt: skip
+    return finish_figure(fig, *dot_legend(GLOVED_LOOK), 3, title)

@@ -18,7 +18,10 @@ from handarm_cli.reports.plot_parts import (
     cell_edges,
     colorbar,
     colour_log_limits,
+    dot,
+    dot_legend,
     finish_axes,
+    finish_figure,
     legend_height,
     log_tick_positions,
     log_ticks,
@@ -270,10 +273,7 @@ def landscape_curve_figure(
     handles += [Line2D([], [], **{**curve_kwargs(styles[c.key]), "linewidth": 1.0})
                 for c in curves]  # fmt: skip
     labels += [c.label for c in curves]
-    bottom_legend(fig, handles, labels, 3)
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+    return finish_figure(fig, handles, labels, 3, title)
 
 
 @dataclass(frozen=True)
@@ -302,7 +302,6 @@ def hands_chart(rows: Sequence[HandRow], worst: tuple[float, float], title: str)
     ``worst`` (baseline, optimum) are drawn as vertical lines: the largest a_hv over the hands,
     the robust design's objective. x: a_hv (m/s^2) from 0.
     """
-    from matplotlib.lines import Line2D
 
     fig = new_figure(*hands_chart_size(len(rows), title))
     ax = fig.subplots()
@@ -315,12 +314,9 @@ def hands_chart(rows: Sequence[HandRow], worst: tuple[float, float], title: str)
             zorder=2,
             arrowprops={"arrowstyle": "->", "color": "#A0A0A0", "linewidth": 1.0},
         )
-        for v, (marker, colour, _) in zip((r.baseline, r.optimum, r.own), HANDS_LOOK,
-                                          strict=True):  # fmt: skip
+        for v, look in zip((r.baseline, r.optimum, r.own), HANDS_LOOK, strict=True):
             if v is not None:
-                ax.plot([v], [yi], marker=marker, color=colour, linestyle="none",
-                        markersize=9 if marker == "*" else 5, zorder=3,
-                        markerfacecolor="white" if marker == "o" else colour)  # fmt: skip
+                dot(ax, v, yi, look, size=9 if look[0] == "*" else 5)
     for v, (_, colour, _) in zip(worst, HANDS_LOOK, strict=False):
         ax.axvline(v, color=colour, linestyle="--", linewidth=1.0, zorder=1)
     top = max([*(r.baseline for r in rows), *(r.optimum for r in rows), 0.0]) * 1.1 or 1.0
@@ -331,16 +327,7 @@ def hands_chart(rows: Sequence[HandRow], worst: tuple[float, float], title: str)
     ax.set_xlabel("a_hv (m/s\u00b2)", fontsize=LABEL_PT)
     finish_axes(ax)
     ax.grid(False, axis="y")
-    handles = [
-        Line2D(
-            [], [], marker=m, color=c, linestyle="none", markerfacecolor="white" if m == "o" else c
-        )
-        for m, c, _ in HANDS_LOOK
-    ]
-    bottom_legend(fig, handles, [t for _, _, t in HANDS_LOOK], 3)
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+    return finish_figure(fig, *dot_legend(HANDS_LOOK), 3, title)
 
 
 def parameters_figure_size(n_rows: int, title: str) -> tuple[float, float]:
@@ -379,7 +366,6 @@ def per_hand_parameters_figure(
         Line2D([], [], color=PALETTE[0], linewidth=1.8),
         Line2D([], [], color="#000000", linestyle=":", linewidth=1.2),
     ]
-    bottom_legend(fig, handles, ["optimum for this hand alone", robust_label, "baseline"], 3)
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+    return finish_figure(
+        fig, handles, ["optimum for this hand alone", robust_label, "baseline"], 3, title
+    )

@@ -22,6 +22,7 @@ from handarm_cli.reports.theme import (
     NOTE_COLOUR,
     TEXT_BOX,
     THRESHOLD_COLOUR,
+    TITLE_PT,
 )
 
 if TYPE_CHECKING:
@@ -286,6 +287,39 @@ def bottom_legend(fig: Figure, handles: list[Any], labels: list[str], ncols: int
             handlelength=2.5,
             columnspacing=1.5,
         )
+
+
+def finish_figure(
+    fig: Figure, handles: list[Any], labels: list[str], ncols: int, title: str
+) -> Figure:
+    """The legend below the panels (:func:`bottom_legend`) and the title, if any; ``fig``."""
+    bottom_legend(fig, handles, labels, ncols)
+    if title:
+        fig.suptitle(title, fontsize=TITLE_PT)
+    return fig
+
+
+#: A dot chart's look of one value: marker, colour, legend text (an "o" is drawn hollow).
+DotLook = tuple[str, str, str]
+
+
+def dot(ax: Axes, x: float, y: float, look: DotLook, size: float = 5) -> None:
+    """One value of a dot chart: ``look``'s marker at (x, y) above the joining segments."""
+    marker, colour, _ = look
+    ax.plot([x], [y], marker=marker, color=colour, linestyle="none", markersize=size, zorder=3,
+            markerfacecolor="white" if marker == "o" else colour)  # fmt: skip
+
+
+def dot_legend(looks: tuple[DotLook, ...]) -> tuple[list[Any], list[str]]:
+    """Legend handles and texts of a dot chart's looks."""
+    from matplotlib.lines import Line2D
+
+    handles: list[Any] = [
+        Line2D([], [], marker=m, color=c, linestyle="none", markersize=5,
+               markerfacecolor="white" if m == "o" else c)
+        for m, c, _ in looks
+    ]  # fmt: skip
+    return handles, [t for _, _, t in looks]
 
 
 def legend_height(n_labels: int, ncols: int) -> float:

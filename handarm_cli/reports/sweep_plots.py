@@ -14,12 +14,12 @@ import numpy as np
 
 from handarm_cli.reports.plot_parts import (
     GRIP_LABEL,
-    bottom_legend,
     cell_edges,
     check_frequency_range,
     decimate,
     figure_of,
     finish_axes,
+    finish_figure,
     grip_axis,
     grip_vector,
     horizontal_limit,
@@ -220,10 +220,7 @@ def modes_vs_grip_figure(
     ax_z.set_ylabel("Modal damping ratio ζ (-)", fontsize=LABEL_PT)
     ax_f.set_title("(a) natural frequencies", loc="left", fontsize=LABEL_PT)
     ax_z.set_title("(b) damping ratios", loc="left", fontsize=LABEL_PT)
-    bottom_legend(fig, handles, labels, ncols)
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+    return finish_figure(fig, handles, labels, ncols, title)
 
 
 def _deflection_notes(ax: Axes, g: np.ndarray, d: np.ndarray, ok: np.ndarray) -> None:
@@ -346,10 +343,7 @@ def deflection_vs_grip_figure(
         ax.legend(handles, legend_text, fontsize=FONT_PT, frameon=False)
         ax.set_title(title, fontsize=TITLE_PT)
         return fig
-    bottom_legend(fig, handles, legend_text, 2)
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+    return finish_figure(fig, handles, legend_text, 2, title)
 
 
 def _criteria_state(
@@ -521,7 +515,4 @@ def criteria_vs_grip_figure(
     ]
     if not_scored.any():
         handles.append(Patch(facecolor=NOT_SCORED_COLOUR))
-    bottom_legend(fig, handles, labels, len(labels))
-    if title:
-        fig.suptitle(title, fontsize=TITLE_PT)
-    return fig
+    return finish_figure(fig, handles, labels, len(labels), title)
