@@ -19,6 +19,7 @@ from handarm_cli.errors import SpecError
 from handarm_cli.formatting import json_number
 from handarm_cli.inputs.config_schemas import FREQUENCY_HZ
 from handarm_cli.inputs.csv_tables import cell, read_csv
+from handarm_cli.inputs.schema_parts import axes_schema
 from handarm_cli.inputs.validate import (
     AtMost,
     Bounds,
@@ -29,7 +30,6 @@ from handarm_cli.inputs.validate import (
     validate,
 )
 from handarm_cli.inputs.yamlio import KeyPath, LocatedDocument, parse_yaml, read_text
-from handarm_cli.mechanics.model import AXES
 
 _POSITIVE_LIST = {"type": "array", "items": {"type": "number", "exclusiveMinimum": 0}}
 _NUMBER_LIST = {"type": "array", "items": {"type": "number"}}
@@ -86,12 +86,7 @@ def _schema() -> dict[str, Any]:
                         "frequency_range_Hz": {"type": "array", "items": {"type": "number"}},
                     },
                 },
-                "axes": {
-                    "type": "object",
-                    "minProperties": 1,
-                    "additionalProperties": False,
-                    "properties": {axis: _TABLE for axis in AXES},
-                },
+                "axes": axes_schema(_TABLE),
             },
         },
     )

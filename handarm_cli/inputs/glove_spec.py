@@ -11,7 +11,8 @@ from typing import Any
 
 from handarm_cli.inputs.checks import AnyPositive, Magnitude
 from handarm_cli.inputs.ids import id_schema, load_unique
-from handarm_cli.inputs.units import accepted, si_factor
+from handarm_cli.inputs.schema_parts import axes_schema, units_schema
+from handarm_cli.inputs.units import si_factor
 from handarm_cli.inputs.validate import FileKind, validate
 from handarm_cli.inputs.yamlio import LocatedDocument, read_yaml
 from handarm_cli.mechanics.glove import Glove, GloveAxis
@@ -42,18 +43,8 @@ GLOVE_SCHEMA: dict[str, Any] = {
         "id": id_schema("the glove's id"),
         "name": {"type": "string", "maxLength": 500},
         "notes": {"type": "array", "items": {"type": "string"}},
-        "units": {
-            "type": "object",
-            "required": ["stiffness", "damping"],
-            "additionalProperties": False,
-            "properties": {q: {"enum": accepted(q)} for q in _QUANTITIES},
-        },
-        "axes": {
-            "type": "object",
-            "minProperties": 1,
-            "additionalProperties": False,
-            "properties": {a: _AXIS for a in AXES},
-        },
+        "units": units_schema(_QUANTITIES, required=("stiffness", "damping")),
+        "axes": axes_schema(_AXIS),
     },
 }
 

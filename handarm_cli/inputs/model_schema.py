@@ -13,9 +13,10 @@ from typing import Any
 
 from handarm_cli.defaults import LIMITS
 from handarm_cli.inputs.ids import ID_WORDS, id_schema
-from handarm_cli.inputs.units import UNITS, accepted
+from handarm_cli.inputs.schema_parts import axes_schema, units_schema
+from handarm_cli.inputs.units import UNITS
 from handarm_cli.inputs.validate import FileKind, Magnitude, OneOf, Ordered, Unique
-from handarm_cli.mechanics.model import AXES, STRUCTURES
+from handarm_cli.mechanics.model import STRUCTURES
 
 _NONNEG = {"type": "number", "minimum": 0}
 _POS = {"type": "number", "exclusiveMinimum": 0}
@@ -215,19 +216,10 @@ _TOP = {
                 "excitation": {"type": "string"},
             },
         },
-        "units": {
-            "type": "object",
-            "additionalProperties": False,
-            "properties": {q: {"enum": accepted(q)} for q in UNITS},
-        },
+        "units": units_schema(UNITS),
         "notes": _TEXT_LIST,
         "assumptions": _TEXT_LIST,
-        "axes": {
-            "type": "object",
-            "minProperties": 1,
-            "additionalProperties": False,
-            "properties": {a: {"$ref": "#/$defs/axis"} for a in AXES},
-        },
+        "axes": axes_schema({"$ref": "#/$defs/axis"}),
     },
 }
 

@@ -16,7 +16,8 @@ from typing import Any
 from handarm_cli.defaults import LIMITS, limit
 from handarm_cli.inputs.checks import AtMost, Check, Increasing, Magnitude, OneOf, SameLength
 from handarm_cli.inputs.ids import id_length, id_schema, load_unique
-from handarm_cli.inputs.units import accepted, si_factor
+from handarm_cli.inputs.schema_parts import axes_schema, units_schema
+from handarm_cli.inputs.units import si_factor
 from handarm_cli.inputs.validate import FileKind, validate
 from handarm_cli.inputs.yamlio import LocatedDocument, read_yaml
 from handarm_cli.mechanics.model import AXES
@@ -126,18 +127,8 @@ TOOL_SCHEMA: dict[str, Any] = {
         },
         "name": {"type": "string", "maxLength": 500},
         "notes": {"type": "array", "items": {"type": "string"}},
-        "units": {
-            "type": "object",
-            "required": list(_QUANTITIES),
-            "additionalProperties": False,
-            "properties": {q: {"enum": accepted(q)} for q in _QUANTITIES},
-        },
-        "axes": {
-            "type": "object",
-            "minProperties": 1,
-            "additionalProperties": False,
-            "properties": {a: _AXIS for a in AXES},
-        },
+        "units": units_schema(_QUANTITIES, required=_QUANTITIES),
+        "axes": axes_schema(_AXIS),
     },
 }
 
