@@ -490,7 +490,7 @@ def schema(kind: str, list_kinds: bool) -> None:
     if list_kinds:
         width = max(len(k) for k in KINDS)
         for name, k in KINDS.items():
-            click.echo(f"{name.ljust(width)}  {k.summary}")
+            click.echo(f"{name.ljust(width)}  {k.summary}" + ("; the default" * (name == "model")))
         return
     if kind not in KINDS:
         near = nearest(kind, list(KINDS))

@@ -315,6 +315,11 @@ def test_stiffness_per_grip_wrong_length(tmp_path: Path) -> None:
     )
 
 
+def test_an_axis_named_twice(tmp_path: Path) -> None:
+    result, out = run_config(tmp_path, once(CONFIG, "axes: [xh]", "axes: [xh, yh, xh]"))
+    assert_bad(result, out, "eval.yaml", "axes[2]", "duplicate axis 'xh'", line=2)
+
+
 def test_two_model_files_with_one_id(tmp_path: Path) -> None:
     write(tmp_path, "model2.yaml", CHAIN)
     config = once(CONFIG, "models: [model.yaml]", "models: [model.yaml, model2.yaml]")

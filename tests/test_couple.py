@@ -228,6 +228,15 @@ BAD_CONFIGS = [
     ("exposure: {hours: 3}", "exposure: {hours: 30}", "must be <= 24"),
     ("tools: [tool.yaml]", "tols: [tool.yaml]", "unknown key 'tols' (did you mean 'tools'?)"),
     ("models: [hand.yaml]", "models: [nohand.yaml]", "no file or bundled model id"),
+    ("exposure: {hours: 3}", "exposure: {hours: 3}\ngrip_force_N: 1e308",
+     "grip_force_N: must be <= 10000 N"),
+    ("exposure: {hours: 3}", "exposure: {hours: 3}\nfeed_force_N: 20000",
+     "feed_force_N: must be <= 10000 N"),
+    ("tools: [tool.yaml]", "tools: [/dev/null]", "tools[0]: '/dev/null' is not a regular file"),
+    ("tools: [tool.yaml]", "tools: [.]", "tools[0]: '.' is a directory, expected a file"),
+    ("tools: [tool.yaml]\n", "", "missing required key 'tools'"),
+    ("exposure: {hours: 3}", "exposure: {hours: 3}\naxes: [xh, xh]",
+     "axes[1]: duplicate axis 'xh'"),
 ]  # fmt: skip
 
 
@@ -289,6 +298,51 @@ def test_an_id_taken_twice_or_reserved_names_the_second_file(tmp_path):
         assert res.exit_code == 2 and "\n" not in line and "Traceback" not in line, res.output
         assert file in line and message in line, line
         assert not out.exists()
+
+
+def test_a_glove_without_an_axis_is_named_as_the_reason(tmp_path):
+    """A glove with no z_h model leaves z_h out of the gloved totals; the note names the
+    glove, not the hand (which has a z_h model)."""
+    cfg = write_study(tmp_path, extra="gloves: [g.yaml]\n")
+    (tmp_path / "g.yaml").write_text(
+        "id: g\nunits: {stiffness: N/m, damping: N*s/m}\naxes: {xh: {stiffness: 1e4, damping: 20}, "
+        "yh: {stiffness: 1e4, damping: 20}}\n"
+    )
+    res, out = run(cfg, tmp_path)
+    assert res.exit_code == 0, res.output
+    doc = json.loads((out / "couple.json").read_text())
+    gloved = [t for t in doc["totals"] if t["glove"] == "g"]
+    bare = [t for t in doc["totals"] if t["glove"] == "none" and t["hand"] != "none"]
+    assert gloved and bare
+    for t in gloved:
+        assert t["axes"] == ["xh", "yh"] and not t["complete"], t
+        assert "a_hv without zh (the glove has no zh model)" in t["notes"], t["notes"]
+        assert not any("the hand has no" in n for n in t["notes"]), t["notes"]
+    assert all(t["complete"] and t["notes"] == [] for t in bare), bare
+
+
+def test_the_one_off_form_names_the_fault_of_each_file(tmp_path):
+    """Files named on the command line are refused for their own fault, as in a config (a
+    broken tool once read as a model and hid behind 'give at least a tool file')."""
+    write_study(tmp_path)
+    tool = (tmp_path / "tool.yaml").read_text()
+    (tmp_path / "neg.yaml").write_text(tool.replace("masses: {tool: 1.2}", "masses: {tool: -1.2}"))
+    (tmp_path / "g.yaml").write_text("id: g\nunits: {stiffness: N/m, damping: abcN*s/m}\n"
+                                     "axes: {zh: {stiffness: 1, damping: 1}}\n")  # fmt: skip
+    (tmp_path / "folder").mkdir()
+    for args, message in (
+        (["neg.yaml", "hand.yaml"], "neg.yaml:6: axes.xh.masses.tool: must be > 0, got -1.2"),
+        (["tool.yaml", "hand.yaml", "g.yaml"], "g.yaml:2: units.damping: unknown damping unit"),
+        (["tool.yaml", "/dev/null"], "/dev/null: is not a regular file"),
+        (["tool.yaml", "folder"], "folder: is a directory, expected a file"),
+    ):
+        res = CliRunner().invoke(main, ["couple", *[str(tmp_path / a) if not a.startswith("/")
+                                                    else a for a in args],
+                                        "--out", str(tmp_path / "o"), "--no-report"])  # fmt: skip
+        line = res.stderr.strip()
+        assert res.exit_code == 2 and "\n" not in line and "Traceback" not in line, res.output
+        assert message in line, line
+        assert not (tmp_path / "o").exists()
 
 
 def test_hostile_inputs_of_the_new_kinds(tmp_path):

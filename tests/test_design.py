@@ -137,7 +137,26 @@ BAD = [
     ("tool: ../tools/demo-breaker-isolated.yaml", "tool: nothing.yaml", "file not found"),
     ("objective: {a_hv: worst}", "objectiv: {a_hv: worst}",
      "unknown key 'objectiv' (did you mean 'objective'?)"),
+    # limits (docs/safety.md): forces as in every other config; bounds that the designed tool
+    # file could not hold (it must load again in couple)
+    ("grip_force_N: 25", "grip_force_N: 1e308", "grip_force_N: must be <= 10000 N"),
+    ("feed_force_N: 50", "feed_force_N: 20000", "feed_force_N: must be <= 10000 N"),
+    ("bounds: [2, 200]", "bounds: [2, 1e300]", "outside the magnitudes handarm computes with"),
 ]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "given,message",
+    [("tools/demo-breaker-isolated.yaml", "this is a tool for the coupled hand-tool analysis"),
+     ("models/gurram-4dof.yaml", "this is a hand-arm model spec"),
+     ("couple/demo.yaml", "this is a couple config, not a design config: run it with "
+      "'handarm couple")],
+)  # fmt: skip
+def test_a_file_of_another_kind_is_named_as_such(tmp_path, given, message):
+    res = CliRunner().invoke(main, ["design", str(CONFIGS / given), "--out", str(tmp_path / "o")])
+    line = res.stderr.strip()
+    assert res.exit_code == 2 and "\n" not in line and message in line, res.output
+    assert "not a design config" in line and not (tmp_path / "o").exists()
 
 
 @pytest.mark.parametrize("old,new,message", BAD, ids=[b[2][:28] for b in BAD])

@@ -401,10 +401,11 @@ def test_input_files_that_are_not_regular_files(tmp_path):
             tmp_path, ["evaluate", name, "--out", "o"], name, "not a regular file"
         )
         _setup(tmp_path, e__yaml=once(EVALUATE, "[model.yaml]", f"[model.yaml, {name}]"))
-        # as a model: not a file, says the config's check, before anything reads it
+        # as a model: what it is, says the config's check (stat only), before anything reads it
         assert_refused_untouched(
-            tmp_path, ["evaluate", "e.yaml", "--out", "o"], "e.yaml", "models[1]", "not found"
-        )
+            tmp_path, ["evaluate", "e.yaml", "--out", "o"], "e.yaml", "models[1]",
+            "not a regular file",
+        )  # fmt: skip
 
 
 def test_an_oversized_input_file(tmp_path):

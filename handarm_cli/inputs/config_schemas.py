@@ -59,6 +59,8 @@ AXES_LIST = {
     "anyOf": [AXIS, {"type": "array", "items": AXIS, "minItems": 1}],
     "default": list(default("axes")),
 }
+#: An axis named twice in a list is a mistake, not a request to run it twice.
+AXES_UNIQUE = Unique(("axes",), noun="axis")
 MODEL_FILES = {
     "title": "a list of model files or globs",
     "anyOf": [TEXT, {"type": "array", "items": TEXT, "minItems": 1}],
@@ -231,6 +233,7 @@ _COMMON_CHECKS = (
     Ordered(("plot", "frequency_range_Hz")),
     AtMost(("plot", "frequency_range_Hz"), "frequency_Hz"),
     AtMost(("feed_force_N",), "force_N"),
+    AXES_UNIQUE,
 )
 _AXIS_VALUES: dict[Pattern, str] = {
     ("axes",): "axis",

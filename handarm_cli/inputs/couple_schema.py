@@ -5,9 +5,10 @@ from __future__ import annotations
 from typing import Any
 
 from handarm_cli.defaults import default
-from handarm_cli.inputs.checks import OneOf
+from handarm_cli.inputs.checks import AtMost, OneOf
 from handarm_cli.inputs.config_schemas import (
     AXES_LIST,
+    AXES_UNIQUE,
     MODEL_FILES,
     OUTPUT,
     POSITIVE,
@@ -79,6 +80,10 @@ COUPLE = FileKind(
     "couple",
     "a coupled hand-tool config for 'handarm couple' (configs/couple/*.yaml)",
     _couple_schema,
-    checks=(OneOf(("exposure",), (("hours",), ("tasks",)), required=True),),
+    checks=(
+        OneOf(("exposure",), (("hours",), ("tasks",)), required=True),
+        *(AtMost((key,), "force_N") for key in ("grip_force_N", "feed_force_N")),
+        AXES_UNIQUE,
+    ),
     value_nouns={("axes",): "axis", ("axes", "*"): "axis"},
 )

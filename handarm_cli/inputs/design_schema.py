@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from handarm_cli.inputs.checks import OneOf, Ordered
+from handarm_cli.inputs.checks import AtMost, Magnitude, OneOf, Ordered, Unique
 from handarm_cli.inputs.config_schemas import (
     AXES_LIST,
+    AXES_UNIQUE,
     FILE,
     MODEL_FILES,
     OUTPUT,
@@ -97,6 +98,12 @@ DESIGN = FileKind(
         OneOf(("vary", "*"), (("mass",), ("connection",)), required=True),
         OneOf(("vary", "*"), (("mass",), ("quantity",))),
         Ordered(("vary", "*", "bounds")),
+        # the designed tool file must load again (bounds are in the tool file's units)
+        Magnitude(("vary", "*", "bounds"), "model_number_magnitude"),
+        AtMost(("grip_force_N",), "force_N"),
+        AXES_UNIQUE,
+        Unique(("vary", "*", "axes"), noun="axis"),
+        AtMost(("constraints", "static_deflection", "feed_force_N"), "force_N"),
     ),
     value_nouns={("axes",): "axis", ("axes", "*"): "axis"},
 )

@@ -6,6 +6,8 @@ loader and registers it here with one line.
 
 from __future__ import annotations
 
+import functools
+
 from handarm_cli.inputs.band_files import REFERENCE
 from handarm_cli.inputs.config_schemas import EVALUATE, SWEEP
 from handarm_cli.inputs.couple_schema import COUPLE
@@ -16,7 +18,7 @@ from handarm_cli.inputs.measured_files import MEASURED
 from handarm_cli.inputs.model_schema import MODEL
 from handarm_cli.inputs.paper_files import TABLE2, VERDICTS
 from handarm_cli.inputs.tool_spec import TOOL
-from handarm_cli.inputs.validate import FileKind, first_problem
+from handarm_cli.inputs.validate import FileKind, first_problem, misfit
 
 KINDS: dict[str, FileKind] = {}
 
@@ -60,6 +62,40 @@ def rules_markdown() -> str:
 SHAPE_ALIKE = frozenset({"model", "tool", "glove"})
 
 
+def _axis_entry_keys(data: dict[str, object]) -> set[str]:
+    axes = data.get("axes")
+    if not isinstance(axes, dict):
+        return set()
+    return {str(k) for entry in axes.values() if isinstance(entry, dict) for k in entry}
+
+
+@functools.cache
+def _axis_keys(kind: str) -> frozenset[str]:
+    """Every key name anywhere in the schema of ``kind``'s axis entries (any branch)."""
+    schema = KINDS[kind].schema()
+    defs = schema.get("$defs", {})
+    found: set[str] = set()
+
+    def walk(node: object) -> None:
+        if isinstance(node, dict):
+            ref = node.get("$ref")
+            if isinstance(ref, str) and ref.startswith("#/$defs/") and ref not in seen:
+                seen.add(ref)
+                walk(defs.get(ref.removeprefix("#/$defs/")))
+            props = node.get("properties")
+            if isinstance(props, dict):
+                found.update(str(k) for k in props)
+            for value in node.values():
+                walk(value)
+        elif isinstance(node, list):
+            for value in node:
+                walk(value)
+
+    seen: set[str] = set()
+    walk(schema.get("properties", {}).get("axes", {}).get("properties", {}))
+    return frozenset(found)
+
+
 def guess_kind(data: object, prefer: str | None = None) -> str | None:
     """The kind a parsed document most likely is, from its top-level keys: the kind whose
     schema knows the most of them; between kinds that know as many, ``prefer`` (the kind the
@@ -91,8 +127,15 @@ def guess_kind(data: object, prefer: str | None = None) -> str | None:
         valid = [name for name in tied if first_problem(data, KINDS[name]) is None]
         if len(valid) == 1:
             return valid[0]
-        if not valid and "model" in tied and prefer not in tied:
-            return "model"  # a broken file of the shared shape reads as a model, the default
+        if not valid:
+            # a broken file reads as the kind that knows the keys of its axes (a tool with a
+            # negative mass is a tool, not a model without 'structure'), then the kind it
+            # misfits least, then the command's kind, then a model
+            keys = _axis_entry_keys(data)
+            fit = {name: (len(keys - _axis_keys(name)), misfit(data, KINDS[name]),
+                          name != prefer, name != "model")
+                   for name in tied}  # fmt: skip
+            return min(tied, key=fit.__getitem__)
     top = max(scores.values())
     best = [name for name, score in scores.items() if score == top]
     return best[0] if len(best) == 1 else None

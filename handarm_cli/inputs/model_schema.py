@@ -249,7 +249,7 @@ def json_schema() -> dict[str, Any]:
 
 MODEL = FileKind(
     "model",
-    "a hand-arm model spec (configs/models/*.yaml, docs/model-spec.md); the default",
+    "a hand-arm model spec (configs/models/*.yaml, docs/model-spec.md)",
     json_schema,
     checks=(
         Ordered(("study", "frequency_range_Hz")),

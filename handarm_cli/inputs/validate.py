@@ -291,6 +291,20 @@ def _finite_problem(value: Any, path: KeyPath) -> Problem | None:
     return None
 
 
+def misfit(data: Any, kind: FileKind) -> tuple[int, int, int]:
+    """How badly ``data`` misfits ``kind``'s schema, to tell kinds of one shape apart: the
+    errors outside if/then/else (a conditional may hold only vacuously), minus the depth of the
+    deepest of them (a file of the kind fails inside its values, a file of another kind at the
+    keys it lacks), then all errors. ``(0, 0, 0)`` when the schema holds."""
+    errors = list(kind.validator.iter_errors(data))
+    plain = [e for e in errors if not _conditional(e)]
+    return len(plain), -max((len(e.absolute_path) for e in plain), default=0), len(errors)
+
+
+def _conditional(err: jsonschema.ValidationError) -> bool:
+    return any(p in ("then", "else") for p in err.absolute_schema_path)
+
+
 def _check_problem(data: Any, kind: FileKind) -> Problem | None:
     for check in kind.checks:
         for path, node in nodes(data, check.path):
@@ -314,7 +328,7 @@ def _priority(err: jsonschema.ValidationError) -> tuple[int, int, int]:
     # Errors under if/then/else count last: their condition may hold only vacuously (an axis
     # without 'structure' matches every 'if'). Then an unknown key before a missing one (a
     # typo causes both), then the shallowest.
-    conditional = int(any(p in ("then", "else") for p in err.absolute_schema_path))
+    conditional = int(_conditional(err))
     rank = {"additionalProperties": 0, "required": 1, "dependentRequired": 1}
     return conditional, rank.get(_keyword(err), 2), len(err.absolute_path)
 

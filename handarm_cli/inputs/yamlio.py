@@ -324,6 +324,18 @@ def inputs_read() -> frozenset[Path]:
     return frozenset(_INPUTS.get() or ())
 
 
+def not_a_file(path: str | Path) -> str | None:
+    """What an existing path that is not a regular file is ("is a directory, expected a
+    file"), None for a regular file or a path that does not exist (``stat``: never opens it)."""
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        return None
+    if stat.S_ISDIR(mode):
+        return "is a directory, expected a file"
+    return None if stat.S_ISREG(mode) else "is not a regular file (a device, FIFO or socket)"
+
+
 def _read_bytes(path: Path, name: str, max_bytes: int) -> bytes | None:
     """The bytes of a regular file, None when it holds more than ``max_bytes`` (never blocks
     on a FIFO)."""

@@ -27,7 +27,7 @@ from handarm_cli.defaults import default, limit
 from handarm_cli.errors import SpecError, printable
 from handarm_cli.inputs.config_schemas import OPTIONS, settings_from_block
 from handarm_cli.inputs.validate import check_value, nearest, nodes
-from handarm_cli.inputs.yamlio import KeyPath, LocatedDocument, format_path, read_yaml
+from handarm_cli.inputs.yamlio import KeyPath, LocatedDocument, format_path, not_a_file, read_yaml
 from handarm_cli.resources import bundled_dir, bundled_model_files
 
 Origin = tuple[str, str]  # what an output-folder error names: (file, key)
@@ -159,6 +159,8 @@ def resolve_model(ref: str) -> Path:
     p = Path(ref)
     if p.is_file():
         return p
+    if (why := not_a_file(p)) is not None:
+        raise SpecError(display_name(ref), "", why)
     found = bundled_models().get(ref)
     if found is None:
         raise SpecError(display_name(ref), "", unknown_model(ref))
@@ -183,6 +185,8 @@ def model_files(doc: LocatedDocument, base: Path) -> tuple[Path, ...]:
             p = Path(h)
             if not p.is_file() and pattern in bundled:
                 p = bundled[pattern]
+            if not glob.has_magic(full) and (why := not_a_file(p)) is not None:
+                raise doc.error(("models", i), f"{pattern!r} {why}")
             if not p.is_file():
                 near = nearest(pattern, list(bundled))
                 guess = f"; did you mean the bundled model {near!r}?" if near else ""
@@ -215,9 +219,28 @@ class StudyInput:
 
 
 #: What a file of another kind is for, when a study command is given one.
-_RUN_WITH = {"evaluate": "handarm evaluate", "sweep": "handarm sweep", "fit": "handarm fit"}
+_RUN_WITH = {"evaluate": "handarm evaluate", "sweep": "handarm sweep", "fit": "handarm fit",
+             "couple": "handarm couple", "design": "handarm design"}  # fmt: skip
 _CONFIG_NOUN = {"evaluate": "an evaluation config", "sweep": "a sweep config",
-                "fit": "a fit config"}  # fmt: skip
+                "fit": "a fit config", "couple": "a couple config",
+                "design": "a design config"}  # fmt: skip
+
+
+def refuse_other_kind(doc: LocatedDocument, kind: str) -> None:
+    """Refuse a file that is plainly of another kind than the command's config ``kind`` (a
+    tool file given to ``handarm design``), saying what it is and which command runs it; a
+    file of ``kind``'s keys, or of no clear kind, is left to ``kind``'s validation."""
+    from handarm_cli.inputs.kinds import KINDS, guess_kind
+
+    found = guess_kind(doc.data, prefer=kind)
+    if found is None or found == kind:
+        return
+    if found in _RUN_WITH:
+        run = f"run it with '{_RUN_WITH[found]} {doc.file}'"
+        raise SpecError(
+            doc.file, "", f"this is {_CONFIG_NOUN[found]}, not {_CONFIG_NOUN[kind]}: {run}"
+        )
+    raise SpecError(doc.file, "", f"this is {KINDS[found].summary}, not {_CONFIG_NOUN[kind]}")
 
 
 def _other_study_kind(data: Any, kind: str) -> str | None:

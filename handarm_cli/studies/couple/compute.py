@@ -221,12 +221,16 @@ def total(
         why = [
             f"{a} ({'not in the tool' if a not in tool.axis_names else 'not requested'})"
             if a not in tool.axis_names or a not in axes
-            else f"{a} (the hand has no {a} model)"
+            else f"{a} (the {'hand' if not hand.has_axis(a) else 'glove'} has no {a} model)"
             for a in missing_axes
         ]
         notes.append("a_hv without " + ", ".join(why))
     if lines_missing:
-        notes.append("lines outside the reference's frequency range are left out")
+        notes.append(
+            "lines outside the reference's frequency range are left out"
+            if hand.kind == "reference"
+            else "lines where the hand's DPMI is not finite are left out"
+        )
     hours = exposure.hours_for(tool.id)
     if hours is None:
         notes.append("the tool is in no exposure task: no daily exposure")
@@ -437,13 +441,7 @@ def _tool_hand(
     ]
     if not mine:
         return [], None
-    tot = total(tool, hand, mine, exposure, axes, gid)
-    if glove is not None:
-        lacking = [a for a in tool.axis_names if a in axes and a not in glove.axis_names]
-        if lacking:
-            note = f"the glove has no {', '.join(lacking)} model: those axes are left out"
-            tot = replace(tot, notes=(*tot.notes, note), complete=False, covers_tool=False)
-    return mine, tot
+    return mine, total(tool, hand, mine, exposure, axes, gid)
 
 
 def couple_all(

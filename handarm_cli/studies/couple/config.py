@@ -20,7 +20,7 @@ from handarm_cli.inputs.ids import load_unique
 from handarm_cli.inputs.model_spec import load_model
 from handarm_cli.inputs.tool_spec import load_tools
 from handarm_cli.inputs.validate import validate
-from handarm_cli.inputs.yamlio import LocatedDocument, read_yaml
+from handarm_cli.inputs.yamlio import LocatedDocument, not_a_file, read_yaml
 from handarm_cli.mechanics.model import HandArmModel
 from handarm_cli.mechanics.tool import ToolModel
 from handarm_cli.resources import bundled_model_files
@@ -70,6 +70,8 @@ def resolve(doc: LocatedDocument, base: Path, key: str, bundled: bool = False) -
         full = name if Path(name).is_absolute() else str(base / name)
         hits = sorted(glob.glob(full)) if glob.has_magic(full) else [full]
         files = [Path(h) for h in hits if Path(h).is_file()]
+        if not glob.has_magic(full) and (why := not_a_file(full)) is not None:
+            raise doc.error((key, i), f"{name!r} {why}")
         if not files and name in ids:
             files = [ids[name]]
         if not files:
@@ -142,7 +144,9 @@ def couple_arguments(refs: list[str]) -> tuple[Path | None, dict[str, list[str]]
         if not p.is_file():
             files["models"].append(str(resolve_model(ref).resolve()))
             continue
-        kind = "reference" if p.suffix.lower() == ".csv" else guess_kind(read_yaml(p).data)
+        kind = (
+            "reference" if p.suffix.lower() == ".csv" else guess_kind(read_yaml(p).data, "couple")
+        )
         if kind == "couple":
             if len(refs) > 1:
                 raise SpecError(ref, "", "a couple config is run on its own: give either it, "

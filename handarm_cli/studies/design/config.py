@@ -24,6 +24,7 @@ from handarm_cli.studies.config_common import (
     output_folder,
     output_origin,
     pdf_flag,
+    refuse_other_kind,
     within_limit,
 )
 from handarm_cli.studies.couple.config import load_hands, resolve
@@ -120,6 +121,7 @@ def load_design_config(path: str | Path, output_dir: str | Path | None = None) -
         For any invalid input: file, line, key path and the problem.
     """
     doc = read_yaml(path)
+    refuse_other_kind(doc, "design")
     validate(doc, DESIGN)
     _search_limits(doc)
     data = doc.data
