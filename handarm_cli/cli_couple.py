@@ -48,7 +48,7 @@ def couple_cmd(
     limit values, ISO 5349-1 Annex C's D_y; per tool: how much a_hv depends on the hand model.
     With gloves: ISO 10819-style transmissibility screening and the gloved exposure.
     """
-    from handarm_cli.formatting import count, human
+    from handarm_cli.formatting import count
     from handarm_cli.studies.config_common import check_overrides
     from handarm_cli.studies.couple.config import couple_arguments, load_couple_config
     from handarm_cli.studies.couple.outputs import write_couple
@@ -69,14 +69,10 @@ def couple_cmd(
         if bar is not None:
             bar.close()
         _fail(err)
-    for s in run.results.spreads:
-        if s.glove != "none":
-            continue
-        _say(
-            f"{s.tool}: a_hv {human(s.smallest_a_hv_m_s2)}-{human(s.largest_a_hv_m_s2)} m/s^2 "
-            f"over {s.n_hands} hand models ({s.smallest_hand} to {s.largest_hand}, ratio "
-            f"{human(s.ratio, 3)}); tool alone {human(s.tool_alone_a_hv_m_s2)} m/s^2"
-        )
+    from handarm_cli.reports.couple_tables import terminal_lines
+
+    for line in terminal_lines(run):
+        _say(line)
     _say(
         f"coupled {count(len(cfg.tools), 'tool')} with {count(len(cfg.hands), 'hand')}"
         + (f" and {count(len(cfg.gloves), 'glove')}" if cfg.gloves else "")

@@ -12,6 +12,7 @@ from conftest import CONFIGS
 
 from handarm_cli.cli import main
 from handarm_cli.criteria import exposure as ex
+from handarm_cli.formatting import human
 
 TOOL = """\
 id: one-mass
@@ -343,6 +344,53 @@ def test_the_one_off_form_names_the_fault_of_each_file(tmp_path):
         assert res.exit_code == 2 and "\n" not in line and "Traceback" not in line, res.output
         assert message in line, line
         assert not (tmp_path / "o").exists()
+
+
+def test_what_couple_prints_is_the_study_in_one_line_per_tool_and_glove(tmp_path):
+    """One complete hand: its a_hv; none: why there is no spread; gloves: the TR ranges and
+    how many model-axes met both criteria, all as in couple.json."""
+    tool = str(CONFIGS / "tools" / "demo-grinder.yaml")
+    glove = str(CONFIGS / "gloves" / "demo-gel-glove.yaml")
+    out = tmp_path / "o"
+    res = CliRunner().invoke(main, ["couple", tool, "miwa", "gurram-4dof", glove, "--out",
+                                    str(out), "--no-report"])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    doc = json.loads((out / "couple.json").read_text())
+    one = next(t for t in doc["totals"] if t["hand"] == "gurram-4dof" and t["glove"] == "none")
+    alone = next(t for t in doc["totals"] if t["hand"] == "none")
+    lines = res.stderr.splitlines()
+    assert lines[0] == (
+        f"demo-grinder: a_hv {human(one['a_hv_m_s2'])} m/s^2 with gurram-4dof, the one complete "
+        f"hand; tool alone {human(alone['a_hv_m_s2'])} m/s^2"
+    )
+    rows = [g for g in doc["gloves"] if g["hand"] in ("miwa", "gurram-4dof")]
+    trm, trh = [g["TR_M"] for g in rows], [g["TR_H"] for g in rows]
+    both = sum(g["meets_TR_M"] and g["meets_TR_H"] for g in rows)
+    assert lines[1] == (
+        f"demo-gel-glove: TR_M {human(min(trm), 3)}-{human(max(trm), 3)}, TR_H "
+        f"{human(min(trh), 3)}-{human(max(trh), 3)} over {len(rows)} model-axes; "
+        f"TR_M < 0.90 and TR_H < 0.60 with {both} of them"
+    )
+    res = CliRunner().invoke(main, ["couple", tool, "miwa", "--out", str(tmp_path / "p"),
+                                    "--no-report"])  # fmt: skip
+    assert res.stderr.splitlines()[0].startswith(
+        "demo-grinder: no hand covers the tool's axes and lines: no a_hv to compare; tool alone"
+    )
+
+
+def test_a_handle_the_force_cannot_reach_is_refused(tmp_path):
+    """A handle joined to the ground only, not to the excited body, would read as a perfectly
+    quiet tool; the tool file is refused at its handle."""
+    text = (CONFIGS / "tools" / "demo-breaker-isolated.yaml").read_text()
+    old = "{name: isolator, between: [body, handle], stiffness: 8"
+    assert old in text
+    bad = tmp_path / "t.yaml"
+    bad.write_text(text.replace(old, "{name: isolator, between: [handle, ground], stiffness: 8"))
+    res = CliRunner().invoke(main, ["couple", str(bad), "gurram-4dof", "--out",
+                                    str(tmp_path / "o"), "--no-report"])  # fmt: skip
+    line = res.stderr.strip()
+    assert res.exit_code == 2 and "\n" not in line, res.output
+    assert "t.yaml:16: axes.zh.handle: the handle 'handle' is not joined to 'body'" in line, line
 
 
 def test_hostile_inputs_of_the_new_kinds(tmp_path):

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+import yaml
 from click.testing import CliRunner
 from conftest import CONFIGS
 
@@ -109,6 +110,15 @@ def test_bundled_design_round_trip_through_couple(tmp_path):
                if r["objective_a_hv_m_s2"] <= opt["worst_a_hv_m_s2"] * 1.01]  # fmt: skip
     assert len(reached) >= 3
     tool = out / "demo-breaker-isolated-designed.yaml"
+    # its first note says what was chosen beside the baseline; the tool's own notes follow,
+    # marked as the baseline's (they describe the 0.9 kg handle)
+    notes = yaml.safe_load(tool.read_text())["notes"]
+    for name, value in opt["parameters"].items():
+        was = doc["baseline"]["parameters"][name]
+        assert f"{name} = {value:g} (baseline {was:g})" in notes[0], notes[0]
+    baseline_notes = yaml.safe_load((CONFIGS / "tools" / "demo-breaker-isolated.yaml")
+                                    .read_text())["notes"]  # fmt: skip
+    assert notes[1:] == [f"Baseline tool: {n}" for n in baseline_notes]
     cfg = tmp_path / "c.yaml"
     cfg.write_text(f"tools: [{tool}]\nmodels: [{CONFIGS}/models/*.yaml]\nexposure: {{hours: 8}}\n")
     res = CliRunner().invoke(main, ["couple", str(cfg), "--out", str(tmp_path / "c"),

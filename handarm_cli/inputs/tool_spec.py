@@ -14,7 +14,15 @@ from pathlib import Path
 from typing import Any
 
 from handarm_cli.defaults import LIMITS, limit
-from handarm_cli.inputs.checks import AtMost, Check, Increasing, Magnitude, OneOf, SameLength
+from handarm_cli.inputs.checks import (
+    AtMost,
+    Check,
+    Increasing,
+    Magnitude,
+    OneOf,
+    Problem,
+    SameLength,
+)
 from handarm_cli.inputs.ids import id_length, id_schema, load_unique
 from handarm_cli.inputs.schema_parts import axes_schema, units_schema
 from handarm_cli.inputs.units import si_factor
@@ -173,10 +181,37 @@ class KnownMasses(Check):
             if c.get("stiffness", 0) == 0 and c.get("damping", 0) == 0:
                 msg = "stiffness and damping are both zero: the connection does nothing"
                 return where, msg, where
-        return None
+        return _unreached_handle(node, path)
 
     def describe(self) -> str:
-        return "handle, support, excitation.at and connections name masses of the axis"
+        return (
+            "handle, support, excitation.at and connections name masses of the axis; the "
+            "handle is joined to excitation.at through connections between masses"
+        )
+
+
+def _unreached_handle(node: dict[str, Any], path: tuple[Any, ...]) -> Problem | None:
+    """The handle must be joined to the excited mass by connections between masses (through
+    the ground no force passes), else no vibration reaches the hand."""
+    handle, at = node.get("handle"), (node.get("excitation") or {}).get("at")
+    if handle is None or at is None:
+        return None
+    reached, todo = {at}, [at]
+    links = [tuple(c.get("between", ())) for c in node.get("connections") or []]
+    while todo:
+        here = todo.pop()
+        for link in links:
+            if here in link:
+                for other in link:
+                    if other != GROUND and other not in reached:
+                        reached.add(other)
+                        todo.append(other)
+    if handle in reached:
+        return None
+    where = (*path, "handle")
+    msg = (f"the handle {handle!r} is not joined to {at!r}, where the force acts, by "
+           "connections between masses: no vibration would reach the hand")  # fmt: skip
+    return where, msg, where
 
 
 TOOL = FileKind(

@@ -11,7 +11,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from handarm_cli.formatting import MISSING, human, signed_percent
+from handarm_cli.criteria.gloves import TR_H_LIMIT, TR_M_LIMIT
+from handarm_cli.formatting import MISSING, count, fixed, human, signed_percent
 from handarm_cli.reports.findings import Finding
 from handarm_cli.studies.couple.hands import NO_HAND
 from handarm_cli.studies.couple.summaries import (
@@ -300,3 +301,42 @@ def daily_rows(run: Any, labels: dict[str, str]) -> list[dict[str, Any]]:
 def powers_of(run: Any) -> list[AbsorbedPower]:
     """The study's absorbed power per tool, hand and glove (:func:`absorbed_power`)."""
     return absorbed_power(run.results.outcomes)
+
+
+def terminal_lines(run: Any) -> list[str]:
+    """What ``handarm couple`` prints when it is done (plain ASCII, ids not names): per tool
+    the spread of a_hv over the hand models beside the tool alone, or why there is none; per
+    glove the range of TR_M and TR_H over the hand models and how many met both criteria."""
+    alone = {t.tool: t.a_hv_m_s2 for t in run.results.totals
+             if t.hand == NO_HAND and t.glove == "none"}  # fmt: skip
+    spreads = {s.tool: s for s in run.results.spreads if s.glove == "none"}
+    out = []
+    for tool in run.tools:
+        tail = f"tool alone {human(alone[tool.id])} m/s^2" if tool.id in alone else ""
+        s = spreads.get(tool.id)
+        if s is None:
+            head = "no hand covers the tool's axes and lines: no a_hv to compare"
+        elif s.n_hands == 1:
+            one = s.basis.replace("hands", "hand")
+            head = f"a_hv {human(s.smallest_a_hv_m_s2)} m/s^2 with {s.smallest_hand}, the one {one}"
+        else:
+            head = (f"a_hv {human(s.smallest_a_hv_m_s2)}-{human(s.largest_a_hv_m_s2)} m/s^2 "
+                    f"over {s.n_hands} {s.basis} ({s.smallest_hand} to {s.largest_hand}, "
+                    f"ratio {human(s.ratio, 3)})")  # fmt: skip
+        out.append(f"{tool.id}: {head}" + (f"; {tail}" if tail else ""))
+    models = {h.id for h in run.hands if h.kind == "model"}
+    for glove in run.gloves:
+        rows = [g for g in run.results.gloves if g.glove == glove.id and g.hand in models]
+        trm = [g.tr_m for g in rows if g.tr_m is not None]
+        trh = [g.tr_h for g in rows if g.tr_h is not None]
+        if not trm or not trh:
+            out.append(f"{glove.id}: no hand model known over the TR bands")
+            continue
+        both = sum(bool(g.meets_tr_m and g.meets_tr_h) for g in rows)
+        over = count(len(rows), "model-axis", "model-axes")
+        out.append(
+            f"{glove.id}: TR_M {human(min(trm), 3)}-{human(max(trm), 3)}, TR_H "
+            f"{human(min(trh), 3)}-{human(max(trh), 3)} over {over}; "
+            f"TR_M < {fixed(TR_M_LIMIT)} and TR_H < {fixed(TR_H_LIMIT)} with {both} of them"
+        )
+    return out

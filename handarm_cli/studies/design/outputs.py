@@ -160,11 +160,14 @@ def designed_tool_yaml(run: DesignRun, date: str) -> str:
         if cfg.objective == "worst"
         else f"a_hv with {cfg.objective}"
     )
-    chosen = ", ".join(f"{k} = {w:g}" for k, w in file_values(p, run.design.best.x_log).items())
+    before = file_values(p, p.baseline)
+    chosen = ", ".join(f"{k} = {w:g} (baseline {before[k]:g})"
+                       for k, w in file_values(p, run.design.best.x_log).items())  # fmt: skip
+    # the tool file's own notes describe the baseline: they are kept, and say so
     data["notes"] = [
-        *data.get("notes", []),
-        f"designed by handarm design {Path(cfg.file).name} (handarm {__version__}, {date}): "
-        f"minimise {aim}; {chosen}",
+        f"Designed by handarm design {Path(cfg.file).name} (handarm {__version__}, {date}): "
+        f"minimise {aim}; {chosen}. The notes below are the baseline tool's.",
+        *(f"Baseline tool: {n}" for n in data.get("notes", [])),
     ]
     return "# Written by handarm design; run it with handarm couple.\n" + yaml.safe_dump(
         data, sort_keys=False, width=100, default_flow_style=False
