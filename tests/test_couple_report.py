@@ -103,6 +103,11 @@ def test_page_names_every_tool_hand_and_glove(page, doc):
         assert str(escape(s[key]["source"])) in page
     for caveat in s["Dy"]["caveats"]:
         assert str(escape(caveat)) in page
+    # the formulas set from the constants couple.json states in plain text
+    assert s["exposure_points"] == "100 (A(8) / 2.5 m/s^2)^2 (HSE exposure points system)"
+    assert "100 (A(8) / 2.5 m/s²)<sup>2</sup> (HSE exposure points system)" in page
+    assert s["Dy"]["formula"].startswith("D_y = 31.8 A(8)^-1.06 years")
+    assert "D<sub>y</sub> = 31.8 A(8)<sup>\u22121.06</sup> years" in page
     assert "not measured data" in page and "stand-in band built by handarm" in page
     assert str(escape(doc["screening"]["method"])) in page
     assert re.search(r"SHA-256 [0-9a-f]{16}", page)

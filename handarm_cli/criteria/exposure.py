@@ -68,13 +68,16 @@ REFERENCE_DURATION_H = 8.0
 #: Exposure points of a daily exposure equal to the action value (HSE, L140 "Hand-arm
 #: vibration", the exposure points system: points = 100 (A(8) / 2.5 m/s^2)^2).
 POINTS_AT_ACTION_VALUE = 100.0
+POINTS_SOURCE = "HSE exposure points system"
 #: ISO 5349-1:2001 Annex C, Eq. (C.1): D_y = 31.8 A(8)^-1.06 (years, A(8) in m/s^2).
 DY_COEFFICIENT_YEARS = 31.8
 DY_EXPONENT = -1.06
+DY_SOURCE = "ISO 5349-1:2001 Annex C, informative"
 
 #: What ISO 5349-1:2001 Annex C's relationship is, and is not (stated with every D_y).
 DY_CAVEATS: tuple[str, ...] = (
-    "ISO 5349-1:2001 Annex C is informative: D_y = 31.8 A(8)^-1.06 is the group-mean "
+    f"ISO 5349-1:2001 Annex C is informative: D_y = {DY_COEFFICIENT_YEARS:g} "
+    f"A(8)^{DY_EXPONENT:g} is the group-mean "
     "exposure, in years, after which about 10 % of a group of exposed workers is expected to "
     "have vibration-induced white finger (finger blanching)",
     "it describes groups, not individuals, and only the vascular disorder: it says nothing "

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from handarm_cli._version import __version__
+from handarm_cli.criteria import exposure as ex
 from handarm_cli.criteria import gloves as gl
 from handarm_cli.formatting import MISSING, human, today
 from handarm_cli.reports.couple_tables import (
@@ -373,7 +374,13 @@ def _header(run: Any) -> dict[str, Any]:
             f"{k.removesuffix('_Hz')} = {human(v, 5)}{' Hz' if k.endswith('_Hz') else ''}"
             for k, v in w.items() if k != "name")},
         "action": s["exposure_action_value_m_s2"], "limit": s["exposure_limit_value_m_s2"],
-        "points": s["exposure_points"], "dy": s["Dy"],
+        "dy": s["Dy"],
+        # the formulas' numbers, for the template to set with sub- and superscripts
+        "formulas": {"points": human(ex.POINTS_AT_ACTION_VALUE), "points_source": ex.POINTS_SOURCE,
+                     "action": human(ex.EXPOSURE_ACTION_VALUE_M_S2),
+                     "dy_coefficient": human(ex.DY_COEFFICIENT_YEARS),
+                     "dy_exponent": human(ex.DY_EXPONENT).replace("-", "\u2212"),
+                     "dy_source": ex.DY_SOURCE},
     }  # fmt: skip
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from handarm_cli.criteria import exposure as ex
 from handarm_cli.criteria.gloves import TR_H_LIMIT, TR_M_LIMIT
 from handarm_cli.formatting import MISSING, count, fixed, human, signed_percent
 from handarm_cli.reports.findings import Finding
@@ -133,13 +134,37 @@ def _spread_findings(run: Any, labels: dict[str, str]) -> list[Finding]:
         text = spread_text(s, labels)
         lo, hi = totals[(s.tool, s.smallest_hand, "none")], totals[(s.tool, s.largest_hand, "none")]
         if lo.hours is not None:
-            text += (
-                f" At {human(lo.hours, 3)} h a day the exposure action value is reached after "
-                f"{human(hi.hours_to_action_value, 3)} h ({labels[s.largest_hand]}) to "
-                f"{human(lo.hours_to_action_value, 3)} h ({labels[s.smallest_hand]})."
-            )
+            text += " " + _exposure_text(lo, hi, labels)
         out.append(Finding(f"{s.tool}:", text))
     return out
+
+
+def _exposure_text(lo: Any, hi: Any, labels: dict[str, str]) -> str:
+    """The daily exposure at the smallest and the largest a_hv of a spread, against the
+    Directive 2002/44/EC action and limit values (A(8) grows with a_hv: every hand model of
+    the spread lies between the two)."""
+    action, limit = ex.EXPOSURE_ACTION_VALUE_M_S2, ex.EXPOSURE_LIMIT_VALUE_M_S2
+    a_lo, a_hi = lo.a8_m_s2, hi.a8_m_s2
+    low, high = labels[lo.hand], labels[hi.hand]
+    if a_hi < action:
+        verdict = f"below the exposure action value ({human(action)} m/s²) with every hand model"
+    elif a_lo >= limit:
+        verdict = (
+            f"at or above the exposure limit value ({human(limit)} m/s²) with every hand model"
+        )
+    elif a_lo >= action:
+        verdict = (
+            f"at or above the exposure action value ({human(action)} m/s²) with every hand model"
+        )
+    else:
+        verdict = (f"below the exposure action value ({human(action)} m/s²) with {low} but at "
+                   f"or above it with {high}: the verdict depends on the hand model")  # fmt: skip
+    text = (f"At {human(lo.hours, 3)} h a day A(8) is {human(a_lo, 3)} m/s² ({low}) to "
+            f"{human(a_hi, 3)} m/s² ({high}), {verdict}.")  # fmt: skip
+    if a_hi < action:
+        soon, late = human(hi.hours_to_action_value, 3), human(lo.hours_to_action_value, 3)
+        text += f" The action value would be reached after {soon} h ({high}) to {late} h ({low})."
+    return text
 
 
 def _reference_findings(run: Any, labels: dict[str, str]) -> list[Finding]:
@@ -255,9 +280,9 @@ def verdict_key(counts: Sequence[VerdictCount], glove_id: str) -> list[str]:
         m = MISSING if c.tr_m_range is None else "-".join(human(v, 3) for v in c.tr_m_range)
         h = MISSING if c.tr_h_range is None else "-".join(human(v, 3) for v in c.tr_h_range)
         out.append(
-            f"{c.axis}: TR_M < 0.90 with {c.tr_m_met} and TR_H < 0.60 with {c.tr_h_met} of "
-            f"{c.hands} hand models, both with {c.both_met} (TR_M {m}, TR_H {h})"
-            + (f"; {c.undetermined} undetermined" if c.undetermined else "")
+            f"{c.axis}: of {c.hands} hand models, {c.tr_m_met} give TR_M < {fixed(TR_M_LIMIT)} "
+            f"(TR_M {m}), {c.tr_h_met} give TR_H < {fixed(TR_H_LIMIT)} (TR_H {h}), and "
+            f"{c.both_met} both" + (f"; {c.undetermined} undetermined" if c.undetermined else "")
         )
     return out
 

@@ -173,9 +173,11 @@ def standards_json() -> dict[str, Any]:
             "value": ex.EXPOSURE_LIMIT_VALUE_M_S2,
             "source": "Directive 2002/44/EC, Article 3(1)(a)",
         },
-        "exposure_points": "100 (A(8) / 2.5 m/s^2)^2 (HSE exposure points system)",
+        "exposure_points": f"{ex.POINTS_AT_ACTION_VALUE:g} (A(8) / "
+        f"{ex.EXPOSURE_ACTION_VALUE_M_S2:g} m/s^2)^2 ({ex.POINTS_SOURCE})",
         "Dy": {
-            "formula": "D_y = 31.8 A(8)^-1.06 years (ISO 5349-1:2001 Annex C, informative)",
+            "formula": f"D_y = {ex.DY_COEFFICIENT_YEARS:g} A(8)^{ex.DY_EXPONENT:g} years "
+            f"({ex.DY_SOURCE})",
             "caveats": list(ex.DY_CAVEATS),
         },
     }
