@@ -119,6 +119,8 @@ def test_the_default_and_config_folders_are_named_in_errors(tmp_path):
     assert_refused_untouched(tmp_path, ["evaluate", "e.yaml"], "e.yaml", "output:", "mine.txt")
     write(tmp_path, "e.yaml", EVALUATE + "output: {dir: reports/e}\n")
     assert_refused_untouched(tmp_path, ["evaluate", "e.yaml"], "e.yaml", "output.dir")
+    line = EVALUATE.count("\n") + 1  # the key's own line
+    refused(invoke(["evaluate", "e.yaml"], tmp_path), "e.yaml", f"e.yaml:{line}: output.dir: ")
 
 
 def test_an_earlier_handarm_folder_without_a_list(tmp_path):

@@ -235,7 +235,11 @@ TOOL = FileKind(
     ),
     key_nouns={("axes", "*"): "axis"},
     value_nouns={("units", "*"): "{key} unit"},
-    hints={(): "with keys id, units, axes", ("id",): "lowercase letters, digits, '.', '_', '-'"},
+    hints={
+        (): "with keys id, units, axes",
+        ("id",): f"lowercase letters, digits, '.', '_', '-'; the limit id_length less the "
+        f"{DESIGNED_SUFFIX!r} that handarm design appends",
+    },
 )
 
 

@@ -108,13 +108,16 @@ def output_folder(base: Path, data: Mapping[str, Any], override, file: str) -> P
     return Path.cwd() / "reports" / Path(file).stem
 
 
-def output_origin(data: Mapping[str, Any], override, file: str) -> Origin:
+def output_origin(doc: LocatedDocument, override, file: str) -> Origin:
     """What an error about the output folder names: ``--out``, else the config's
-    ``output.dir``, else the config's (absent) ``output``, which chose the default."""
+    ``output.dir`` (with its line), else the config's (absent) ``output``, which chose the
+    default."""
     if override is not None:
         return ("command line", "--out")
-    if "dir" in (data.get("output") or {}):
-        return (display_name(file), "output.dir")
+    if "dir" in (doc.data.get("output") or {}):
+        line = doc.line_of(("output", "dir"))
+        # the line rides with the file name: an origin is (file, key), as SpecError prints it
+        return (display_name(file) + (f":{line}" if line else ""), "output.dir")
     return (display_name(file), "output")
 
 

@@ -213,5 +213,5 @@ def load_couple_config(
         output_dir=output_folder(base, data, output_dir, path_text),
         pdf=pdf_flag(data),
         gloves=gloves,
-        output_origin=output_origin(data, output_dir, path_text),
+        output_origin=output_origin(doc, output_dir, path_text),
     )

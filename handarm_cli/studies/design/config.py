@@ -177,5 +177,5 @@ def load_design_config(path: str | Path, output_dir: str | Path | None = None) -
         near_tolerance=float(opt.get("near_tolerance", default("fit_near_tolerance"))),
         output_dir=output_folder(base, data, output_dir, str(path)),
         pdf=pdf_flag(data),
-        output_origin=output_origin(data, output_dir, str(path)),
+        output_origin=output_origin(doc, output_dir, str(path)),
     )

@@ -144,8 +144,8 @@ def evaluation_config(
         figures=figures,
         plot_frequency_range_hz=plot_range(data),
         pdf=pdf_flag(data),
-        output_origin=("command line", "--out") if command else output_origin(
-            data, output_dir, file),
+        output_origin=("command line", "--out") if command
+        else output_origin(doc, output_dir, file),
         command=command,
     )  # fmt: skip
 

@@ -210,7 +210,7 @@ def load_fit_config(
         popsize=int(setting("popsize")),
         near_tolerance=float(setting("near_tolerance")),
         output_dir=output_folder(base, data, output_dir, str(path)),
-        output_origin=output_origin(data, output_dir, str(path)),
+        output_origin=output_origin(doc, output_dir, str(path)),
     )
 
 

@@ -145,7 +145,7 @@ def sweep_config_from_mapping(
         plot_frequency_range_hz=plot_range(data),
         pdf=pdf_flag(data),
         csv=data.get("csv", default("sweep_csv")),
-        output_origin=output_origin(data, output_dir, file),
+        output_origin=output_origin(doc, output_dir, file),
     )
 
 
