@@ -27,6 +27,14 @@ def _say(text: str) -> None:
     click.echo(printable(text), err=True)
 
 
+def _where(out: Path) -> Path:
+    """The folder written, as the output protocol resolved it (no ``..`` or links left)."""
+    try:
+        return Path(out).resolve()
+    except (OSError, RuntimeError):
+        return Path(out)
+
+
 def _resolve_model(ref: str) -> Path:
     from handarm_cli.studies.config_common import resolve_model
 
@@ -214,7 +222,7 @@ def evaluate(
         skipped = f" ({pairs} not defined by the model, skipped)"
     _say(
         f"evaluated {count(len(ev.results), 'model-axis result')} from "
-        f"{count(len(ev.models), 'model')}{skipped} -> {out}"
+        f"{count(len(ev.models), 'model')}{skipped} -> {_where(out)}"
     )
     if fail_on == "criteria":
         _gate(ev)
@@ -300,7 +308,7 @@ def sweep(
     _say(
         f"swept {count(len(sw.results), 'model-axis result')} over "
         f"{count(cfg.grip_force_n.size, 'grip force')} x "
-        f"{count(cfg.frequency_hz.size, 'frequency', 'frequencies')} -> {out}"
+        f"{count(cfg.frequency_hz.size, 'frequency', 'frequencies')} -> {_where(out)}"
     )
 
 
@@ -431,7 +439,7 @@ def fit_cmd(
             f"{res.problem.n_masses}-d.o.f.: objective {human(b.objective)}, {state}; "
             f"{len(res.near)} of {len(res.runs)} restarts near-optimal"
         )
-    _say(f"wrote fitted model(s), fit.json and the report -> {out}")
+    _say(f"wrote fitted model(s), fit.json and the report -> {_where(out)}")
 
 
 @main.command("models", short_help="List models: id, axes, d.o.f., source.")

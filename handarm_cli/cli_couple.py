@@ -13,7 +13,16 @@ from typing import Any
 
 import click
 
-from handarm_cli.cli import _claim, _fail, _limit_option, _out_option, _progress, _say, _study
+from handarm_cli.cli import (
+    _claim,
+    _fail,
+    _limit_option,
+    _out_option,
+    _progress,
+    _say,
+    _study,
+    _where,
+)
 from handarm_cli.errors import SpecError
 
 
@@ -76,7 +85,7 @@ def couple_cmd(
     _say(
         f"coupled {count(len(cfg.tools), 'tool')} with {count(len(cfg.hands), 'hand')}"
         + (f" and {count(len(cfg.gloves), 'glove')}" if cfg.gloves else "")
-        + f" -> {out}"
+        + f" -> {_where(out)}"
     )
 
 
@@ -151,4 +160,5 @@ def design_cmd(
         f"{', '.join(binding) or 'none'}); {reached} of {len(d.runs)} restarts within 1 % of "
         "the best"
     )
-    _say(f"wrote design.json, the designed tool{'' if no_report else ' and the report'} -> {out}")
+    report = "" if no_report else " and the report"
+    _say(f"wrote design.json, the designed tool{report} -> {_where(out)}")

@@ -54,7 +54,7 @@ def id_problem(value: Any) -> str | None:
     if not isinstance(value, str):
         return f"expected an id ({ID_WORDS}), got {value!r}"
     if len(value) > id_length():
-        return f"is {len(value)} characters long, at most {id_length()} (limit id_length)"
+        return f"is {len(value):,} characters long, at most {id_length()} (limit id_length)"
     if not ID_RE.match(value):
         return f"{value!r} is not an id ({ID_WORDS})"
     return None

@@ -390,8 +390,8 @@ def _message(err: jsonschema.ValidationError, kind: FileKind, path: KeyPath) -> 
         "const": f"{show(got)} is not allowed here (expected {show(want)})",
         "pattern": f"{show(got)} does not match {want}",
         "minLength": f"must not be empty, got {show(got)}",
-        "maxLength": f"is {len(got) if isinstance(got, str) else '?'} characters long, at "
-        f"most {want}",
+        "maxLength": f"is {len(got) if isinstance(got, str) else 0:,} characters long, at "
+        f"most {f'{want:,}' if isinstance(want, int) else want}",
     }
     if v in simple:
         return simple[v] + (f" ({schema['title']})" if "title" in schema else "")
