@@ -146,7 +146,7 @@ def test_tasks_combine_in_mean_square(tmp_path):
 def test_gloves_in_the_study(tmp_path):
     from handarm_cli import load_model
     from handarm_cli.criteria.bands import third_octave_centres
-    from handarm_cli.mechanics.glove import GloveAxis, transmissibility
+    from handarm_cli.mechanics.glove import GloveAxis, gloved_hand_dpmi, transmissibility
     from handarm_cli.mechanics.impedance import mechanics_dpmi
 
     (tmp_path / "g.yaml").write_text(
@@ -175,6 +175,16 @@ def test_gloves_in_the_study(tmp_path):
         np.testing.assert_allclose(
             r["palm_acceleration_m_s2"], np.array(r["handle_acceleration_m_s2"]) * tr_l, rtol=1e-10
         )
+        # the hand-arm absorbs Re(Z_hand) |v_palm|^2; the glove's c_g |v_h - v_p|^2 is apart,
+        # and both add up to what enters at the handle, Re(Z_seen) |v_h|^2
+        w = 2 * np.pi * F
+        v_palm = np.array(r["palm_acceleration_m_s2"]) / w
+        np.testing.assert_allclose(r["absorbed_power_W"], z.real * v_palm**2, rtol=1e-10)
+        seen = gloved_hand_dpmi(F, z, GloveAxis(r["axis"], 2e4, 35.0)).real
+        v_h = np.array(r["handle_acceleration_m_s2"]) / w
+        np.testing.assert_allclose(np.add(r["absorbed_power_W"], r["glove_power_W"]),
+                                   seen * v_h**2, rtol=1e-10)  # fmt: skip
+    assert all(r["glove_power_W"] is None for r in doc["results"] if r["glove"] == "none")
     assert {t["glove"] for t in doc["totals"]} == {"none", "g"}
 
 

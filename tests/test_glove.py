@@ -9,7 +9,12 @@ from conftest import MODELS
 from handarm_cli import dpmi, load_model
 from handarm_cli.criteria.bands import third_octave_centres
 from handarm_cli.criteria.gloves import TR_H_LIMIT, TR_M_LIMIT, screen
-from handarm_cli.mechanics.glove import GloveAxis, gloved_hand_dpmi, transmissibility
+from handarm_cli.mechanics.glove import (
+    GloveAxis,
+    gloved_hand_dpmi,
+    gloved_power_split,
+    transmissibility,
+)
 
 F = third_octave_centres(25, 1250)
 
@@ -84,6 +89,46 @@ def test_transmissibility_equals_the_network_solve(path):
             continue  # banded and beam models: no single network (their DPMI is still used)
         tr = transmissibility(F, dpmi(model, axis, F, 25.0), glove)
         np.testing.assert_allclose(tr, _palm_tr_by_network(model, axis, glove, 25.0), rtol=1e-10)
+
+
+@pytest.mark.parametrize("path", MODELS, ids=[p.stem for p in MODELS])
+def test_power_split_equals_the_dampers_of_the_network(path):
+    """Second method for the gloved power: with the handle at 1 m/s r.m.s., the hand-arm's
+    share is v^H C v over its own network (every damper's c |dv|^2) and the glove's c_g
+    |v_h - v_p|^2; together they are what enters at the handle, Re(Z_seen) (rtol 1e-9: two
+    exact solves; a light stiff model costs digits)."""
+    model = load_model(path)
+    glove = GloveAxis("zh", stiffness=2e4, damping=35.0, mass=0.02)
+    for axis, am in model.axes.items():
+        net = am.mechanics
+        if not hasattr(net, "mass_matrix"):
+            continue
+        z = dpmi(model, axis, F, 25.0)
+        hand_w, glove_w = gloved_power_split(F, z, glove, np.ones_like(F))
+        m = net.mass_matrix.copy()
+        m[net.drive, net.drive] += glove.mass
+        k, c = net.stiffness_matrix(25.0), net.damping_matrix(25.0)
+        for i, f in enumerate(F):
+            w = 2 * np.pi * f
+            zg = glove.damping + glove.stiffness / (1j * w)
+            d = k + 1j * w * c - w**2 * m
+            d[net.drive, net.drive] += 1j * w * zg
+            rhs = np.zeros(m.shape[0], dtype=complex)
+            rhs[net.drive] = zg
+            v = 1j * w * np.linalg.solve(d, rhs)
+            np.testing.assert_allclose(hand_w[i], np.real(v.conj() @ c @ v), rtol=1e-9)
+            np.testing.assert_allclose(glove_w[i], glove.damping * abs(1 - v[net.drive]) ** 2,
+                                       rtol=1e-9)  # fmt: skip
+        seen = gloved_hand_dpmi(F, z, glove).real
+        np.testing.assert_allclose(hand_w + glove_w, seen, rtol=1e-12)
+    # a glove without damping dissipates nothing, and a rigid massless one leaves the hand
+    # the bare-hand power Re(Z_hand) |v_h|^2
+    z = dpmi(model, next(iter(model.axes)), F, 25.0)
+    _, none = gloved_power_split(F, z, GloveAxis("zh", 2e4, 0.0, 0.0), np.ones_like(F))
+    assert np.all(none == 0.0)
+    # 1e14 N/m: v_p / v_h = 1 - O(w |Z_hand| / k_g), within 1e-7 here
+    bare, _ = gloved_power_split(F, z, GloveAxis("zh", 1e14, 0.0, 0.0), np.ones_like(F))
+    np.testing.assert_allclose(bare, z.real, rtol=1e-6)
 
 
 def test_screening_means_and_limits():

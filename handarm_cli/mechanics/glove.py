@@ -92,3 +92,29 @@ def gloved_hand_dpmi(
     zg = glove_impedance(f, glove.stiffness, glove.damping)
     zp = np.asarray(hand_dpmi, dtype=complex) + 2j * np.pi * f * glove.mass
     return zg * zp / (zg + zp)
+
+
+def gloved_power_split(
+    frequency_hz: npt.ArrayLike,
+    hand_dpmi: npt.ArrayLike,
+    glove: GloveAxis,
+    handle_velocity_m_s: npt.ArrayLike,
+) -> tuple[FloatArray, FloatArray]:
+    """Power (W) dissipated in the hand-arm and in the glove, with the handle moving at
+    ``handle_velocity_m_s`` (r.m.s. magnitude per frequency).
+
+    The palm moves at ``v_p = v_h Z_g / (Z_g + Z_hand + j w m_g)``; the hand-arm absorbs
+    ``Re(Z_hand) |v_p|^2`` and the palm material ``Re(Z_g) |v_h - v_p|^2 = c_g |v_h - v_p|^2``;
+    the glove mass stores energy but dissipates none. The two add up to what enters at the
+    handle, ``Re(Z_seen) |v_h|^2`` with Z_seen of :func:`gloved_hand_dpmi`.
+
+    Returns
+    -------
+    hand_w, glove_w : ndarray, shape of ``hand_dpmi``
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    zg = glove_impedance(f, glove.stiffness, glove.damping)
+    z = np.asarray(hand_dpmi, dtype=complex)
+    ratio = zg / (zg + z + 2j * np.pi * f * glove.mass)  # v_p / v_h
+    v2 = np.abs(np.asarray(handle_velocity_m_s, dtype=float)) ** 2
+    return z.real * np.abs(ratio) ** 2 * v2, zg.real * np.abs(1 - ratio) ** 2 * v2

@@ -20,7 +20,13 @@ from handarm_cli.criteria import exposure as ex
 from handarm_cli.criteria.bands import third_octave_centres
 from handarm_cli.criteria.gloves import TR_H_LIMIT, TR_M_LIMIT, screen
 from handarm_cli.mechanics.coupling import coupled_response
-from handarm_cli.mechanics.glove import Glove, GloveAxis, gloved_hand_dpmi, transmissibility
+from handarm_cli.mechanics.glove import (
+    Glove,
+    GloveAxis,
+    gloved_hand_dpmi,
+    gloved_power_split,
+    transmissibility,
+)
 from handarm_cli.mechanics.model import AXES
 from handarm_cli.mechanics.tool import ToolAxis, ToolModel
 from handarm_cli.studies.couple.hands import NO_HAND, Hand, outside
@@ -61,13 +67,18 @@ class AxisOutcome:
     weighted_acceleration_m_s2 : float
         a_hw over the known lines (m/s^2).
     absorbed_power_w : ndarray (L,) or None
-        Power absorbed by the hand-arm per line (W); None for the tool alone.
+        Power absorbed by the hand-arm per line (W), ``Re(Z_hand) |v|^2`` with v the velocity
+        of the hand's driving point (the handle's, or with a glove the palm's); None for the
+        tool alone.
     extrapolated_hz : tuple of float
         Lines outside a model's study frequency range (computed, but extrapolated).
     missing_hz : tuple of float
         Lines where the hand is not known (not computed).
     glove : str
         The glove between handle and hand, ``"none"`` for the bare hand.
+    glove_power_w : ndarray (L,) or None
+        With a glove, the power its palm material dissipates per line (W); the hand-arm's and
+        the glove's add up to the power that enters at the handle.
     """
 
     tool: str
@@ -82,6 +93,7 @@ class AxisOutcome:
     glove: str = "none"
     palm_acceleration_m_s2: FloatArray | None = None
     palm_weighted_acceleration_m_s2: float | None = None
+    glove_power_w: FloatArray | None = None
 
     @property
     def total_absorbed_power_w(self) -> float | None:
@@ -89,6 +101,13 @@ class AxisOutcome:
         if self.absorbed_power_w is None:
             return None
         return float(np.nansum(self.absorbed_power_w))
+
+    @property
+    def total_glove_power_w(self) -> float | None:
+        """Sum over the known lines (W) of the glove's dissipation; None without a glove."""
+        if self.glove_power_w is None:
+            return None
+        return float(np.nansum(self.glove_power_w))
 
 
 @dataclass(frozen=True)
@@ -154,6 +173,7 @@ def axis_outcome(
     acc = np.full(f.shape, np.nan)
     palm = np.full(f.shape, np.nan)
     power: FloatArray | None = None
+    glove_power: FloatArray | None = None
     missing = np.zeros(f.shape, dtype=bool)
     extrapolated = np.zeros(f.shape, dtype=bool)
     if hand.kind == "none":
@@ -176,6 +196,11 @@ def axis_outcome(
             if glove is not None:
                 palm = np.full(f.shape, np.nan)
                 palm[known] = acc[known] * transmissibility(f[known], z[known], glove)
+                # what enters at the handle is shared: the hand-arm's part is its absorbed
+                # power, the palm material's is the glove's
+                v = acc[known] / (2 * np.pi * f[known])
+                glove_power = np.full(f.shape, np.nan)
+                power[known], glove_power[known] = gloved_power_split(f[known], z[known], glove, v)
     known = np.isfinite(acc)
     a_hw = float(ex.weighted_acceleration(f[known], acc[known])) if np.any(known) else 0.0
     palm_hw = None
@@ -194,6 +219,7 @@ def axis_outcome(
         glove=glove_id,
         palm_acceleration_m_s2=palm if palm_hw is not None else None,
         palm_weighted_acceleration_m_s2=palm_hw,
+        glove_power_w=glove_power,
     )
 
 

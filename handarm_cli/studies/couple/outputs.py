@@ -63,6 +63,8 @@ def outcome_json(o: AxisOutcome) -> dict[str, Any]:
         "weighted_acceleration_m_s2": _n(o.weighted_acceleration_m_s2),
         "absorbed_power_W": None if o.absorbed_power_w is None else _list(o.absorbed_power_w),
         "total_absorbed_power_W": _n(o.total_absorbed_power_w),
+        "glove_power_W": None if o.glove_power_w is None else _list(o.glove_power_w),
+        "total_glove_power_W": _n(o.total_glove_power_w),
         "extrapolated_Hz": [_n(f) for f in o.extrapolated_hz],
         "missing_Hz": [_n(f) for f in o.missing_hz],
         "palm_acceleration_m_s2": None
@@ -257,8 +259,8 @@ def couple_csv(run: CoupleRun) -> str:
     """Tidy rows: one per tool, hand, glove, axis and line."""
     rows: list[list[Any]] = [
         ["tool", "hand", "glove", "axis", "frequency_Hz", "force_rms_N", "Wh",
-         "handle_acceleration_m_s2", "weighted_line_m_s2", "absorbed_power_W", "extrapolated",
-         "missing"]
+         "handle_acceleration_m_s2", "weighted_line_m_s2", "absorbed_power_W", "glove_power_W",
+         "extrapolated", "missing"]
     ]  # fmt: skip
     forces = {
         (t.id, a.axis): dict(zip(a.excitation.frequency_hz, a.excitation.force_rms_n, strict=True))
@@ -270,12 +272,14 @@ def couple_csv(run: CoupleRun) -> str:
         for i, f in enumerate(o.frequency_hz):
             acc = float(o.handle_acceleration_m_s2[i])
             p = None if o.absorbed_power_w is None else float(o.absorbed_power_w[i])
+            g = None if o.glove_power_w is None else float(o.glove_power_w[i])
             rows.append([
                 o.tool, o.hand, o.glove, o.axis, csv_number(float(f)),
                 csv_number(forces[(o.tool, o.axis)][float(f)]), csv_number(float(wh[i])),
                 csv_number(acc if np.isfinite(acc) else None),
                 csv_number(float(wh[i]) * acc if np.isfinite(acc) else None),
                 csv_number(p if p is not None and np.isfinite(p) else None),
+                csv_number(g if g is not None and np.isfinite(g) else None),
                 int(float(f) in o.extrapolated_hz), int(float(f) in o.missing_hz),
             ])  # fmt: skip
     return csv_text(rows)
