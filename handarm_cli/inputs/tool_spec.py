@@ -37,6 +37,8 @@ GROUND = "ground"
 MAX_LINES = int(LIMITS["excitation_lines"].value)
 #: ``handarm design`` writes ``<id>-designed.yaml``: the tool's id leaves room for it.
 DESIGNED_SUFFIX = "-designed"
+#: The longest tool id (limits['id_length'] is fixed, so this is too).
+_ID_LENGTH = id_length() - len(DESIGNED_SUFFIX)
 
 _QUANTITIES = ("mass", "stiffness", "damping", "force")
 _NAME = {
@@ -131,7 +133,7 @@ TOOL_SCHEMA: dict[str, Any] = {
     "properties": {
         "id": {
             **id_schema("the tool's id"),
-            "maxLength": id_length() - len(DESIGNED_SUFFIX),
+            "maxLength": _ID_LENGTH,
         },
         "name": {"type": "string", "maxLength": 500},
         "notes": {"type": "array", "items": {"type": "string"}},
@@ -237,8 +239,8 @@ TOOL = FileKind(
     value_nouns={("units", "*"): "{key} unit"},
     hints={
         (): "with keys id, units, axes",
-        ("id",): f"lowercase letters, digits, '.', '_', '-'; the limit id_length less the "
-        f"{DESIGNED_SUFFIX!r} that handarm design appends",
+        ("id",): f"lowercase letters, digits, '.', '_', '-'; at most {_ID_LENGTH} characters: "
+        f"the limit id_length less the {DESIGNED_SUFFIX!r} that handarm design appends",
     },
 )
 
