@@ -135,13 +135,11 @@ def design_cmd(
             b.close()
         _fail(err)
     d, p = run.design, run.problem
-    binding = [*at_bound(p, d.best.x_log)]
-    if d.deflection_m is not None and p.deflection is not None:
-        from handarm_cli.studies.design.run import deflection_binds
-
-        if deflection_binds(p, d.best.x_log):
-            binding.insert(0, "static deflection")
     from handarm_cli.studies.design.landscape import REACHED_FRACTION, within_of_best
+    from handarm_cli.studies.design.run import deflection_binds
+
+    deflection = ["static deflection"] if deflection_binds(p, d.best.x_log) else []
+    binding = [*deflection, *at_bound(p, d.best.x_log)]
 
     objectives = [r.objective for r in d.runs]
     reached = int(within_of_best(objectives, d.best.objective, REACHED_FRACTION).sum())
@@ -157,8 +155,8 @@ def design_cmd(
         )
     _say(
         f"{what} {human(float(before))} -> {human(float(after))} m/s^2 ({state}; binding: "
-        f"{', '.join(binding) or 'none'}); {reached} of {len(d.runs)} restarts within 1 % of "
-        "the best"
+        f"{', '.join(binding) or 'none'}); {reached} of {len(d.runs)} restarts within "
+        f"{human(100 * REACHED_FRACTION)} % of the best"
     )
     report = "" if no_report else " and the report"
     _say(f"wrote design.json, the designed tool{report} -> {_where(out)}")

@@ -29,8 +29,7 @@ from handarm_cli.inputs.config_schemas import OPTIONS, settings_from_block
 from handarm_cli.inputs.validate import check_value, nearest, nodes
 from handarm_cli.inputs.yamlio import KeyPath, LocatedDocument, format_path, not_a_file, read_yaml
 from handarm_cli.resources import bundled_dir, bundled_model_files
-
-Origin = tuple[str, str]  # what an output-folder error names: (file, key)
+from handarm_cli.studies.output import Origin
 
 
 def within_limit(count: int, name: str, what: str, error: Callable[[str], SpecError]) -> None:

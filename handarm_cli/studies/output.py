@@ -479,7 +479,3 @@ def csv_text(rows: list[list[Any]]) -> str:
     w = csv.writer(buf, lineterminator="\n")
     w.writerows(rows)
     return buf.getvalue()
-
-
-def _g(x: float | None, sig: int = 10) -> str:
-    return "" if x is None else f"{x:.{sig}g}"

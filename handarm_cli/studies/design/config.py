@@ -83,9 +83,7 @@ def _variable(doc: LocatedDocument, i: int, tool: ToolModel, axes: tuple[str, ..
     part = spec["mass"] if kind == "mass" else spec["connection"]
     wanted = axes_of(spec) if "axes" in spec else axes
     units = dict(tool.units)
-    factor = si_factor(
-        kind if kind != "mass" else "mass", units[kind if kind != "mass" else "mass"]
-    )
+    factor = si_factor(kind, units[kind])
     where, baseline = [], []
     for ai, ta in enumerate(tool.axes):
         if ta.axis not in wanted:

@@ -16,7 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from handarm_cli.studies.design.problem import DesignProblem, a_hv, static_deflection_m
+from handarm_cli.studies.design.problem import (
+    DesignProblem,
+    a_hv,
+    objective_columns,
+    static_deflection_m,
+)
 from handarm_cli.studies.design.run import DesignRun
 
 FloatArray = npt.NDArray[np.float64]
@@ -51,13 +56,6 @@ def evaluate_points(
         values = a_hv(problem, x)
     deflection = None if problem.deflection is None else static_deflection_m(problem, x)
     return values, deflection
-
-
-def objective_columns(problem: DesignProblem, objective: str) -> list[int]:
-    """The hands an objective takes the largest a_hv of: all for ``"worst"``, else one."""
-    if objective == "worst":
-        return list(range(len(problem.hand_ids)))
-    return [problem.hand_ids.index(objective)]
 
 
 def influence(

@@ -11,7 +11,7 @@ constraint, besides the parameter bounds.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -83,6 +83,23 @@ class DesignProblem:
     @property
     def baseline(self) -> FloatArray:
         return np.log10([v.baseline for v in self.variables])
+
+
+def objective_columns(problem: DesignProblem, objective: str) -> list[int]:
+    """The hands an objective takes the largest a_hv of: all for ``"worst"``, else one."""
+    if objective == "worst":
+        return list(range(len(problem.hand_ids)))
+    return [problem.hand_ids.index(objective)]
+
+
+def for_objective(problem: DesignProblem, objective: str) -> DesignProblem:
+    """The problem over the hands of ``objective`` alone (:func:`objective_columns`), so that
+    optimising for one hand does not compute every hand's a_hv."""
+    cols = objective_columns(problem, objective)
+    if len(cols) == len(problem.hand_ids):
+        return problem
+    return replace(problem, hand_ids=tuple(problem.hand_ids[i] for i in cols),
+                   hand_dpmi=tuple(d[cols] for d in problem.hand_dpmi))  # fmt: skip
 
 
 def axis_matrices(

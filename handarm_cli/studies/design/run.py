@@ -19,7 +19,7 @@ from handarm_cli.studies.design.problem import (
     DesignProblem,
     a_hv,
     deflection_margin,
-    static_deflection_m,
+    for_objective,
 )
 from handarm_cli.studies.optimize import BoxProblem, SearchRun, search
 
@@ -38,7 +38,6 @@ class Design:
     objective: str  # "worst" or a hand id
     runs: tuple[SearchRun, ...]
     a_hv_m_s2: np.ndarray  # (H,) at the best, per complete hand
-    deflection_m: float | None
     near: tuple[SearchRun, ...]
     near_tolerance: float
 
@@ -60,7 +59,6 @@ class DesignRun:
     problem: DesignProblem
     excluded: tuple[tuple[str, str], ...]  # (hand, why) left out of the design
     baseline_a_hv_m_s2: np.ndarray  # (H,)
-    baseline_deflection_m: float | None
     design: Design
     per_hand: tuple[Design, ...]
 
@@ -97,10 +95,10 @@ def build_problem(cfg: DesignConfig) -> tuple[DesignProblem, list[tuple[str, str
 
 def box(problem: DesignProblem, objective: str) -> BoxProblem:
     """The min-max problem: log10 a_hv of the objective's hands, the deflection margin."""
-    columns = slice(None) if objective == "worst" else [problem.hand_ids.index(objective)]
+    hands = for_objective(problem, objective)
 
     def components(x: np.ndarray) -> np.ndarray:
-        return np.log10(a_hv(problem, x)[:, columns])
+        return np.log10(a_hv(hands, x))
 
     def constraints(x: np.ndarray) -> np.ndarray:
         if problem.deflection is None:
@@ -124,10 +122,7 @@ def design_for(
         if r.feasible == best.feasible
         and r.objective <= best.objective + np.log10(1 + cfg.near_tolerance)
     )  # fmt: skip
-    defl = (
-        None if problem.deflection is None else float(static_deflection_m(problem, best.x_log)[0])
-    )
-    return Design(objective, runs, a_hv(problem, best.x_log)[0], defl, near, cfg.near_tolerance)
+    return Design(objective, runs, a_hv(problem, best.x_log)[0], near, cfg.near_tolerance)
 
 
 def run_design(
@@ -142,14 +137,12 @@ def run_design(
     total = cfg.restarts * (1 + len(problem.hand_ids))
     progress = progress_factory(total) if progress_factory is not None else None
     x0 = problem.baseline
-    base_defl = None if problem.deflection is None else float(static_deflection_m(problem, x0)[0])
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         main = design_for(cfg, problem, cfg.objective, cfg.restarts, progress)
         per_hand = tuple(
             design_for(cfg, problem, h, cfg.restarts, progress) for h in problem.hand_ids
         )
-    return DesignRun(cfg, problem, tuple(excluded), a_hv(problem, x0)[0], base_defl, main,
-                     per_hand)  # fmt: skip
+    return DesignRun(cfg, problem, tuple(excluded), a_hv(problem, x0)[0], main, per_hand)
 
 
 def at_bound(problem: DesignProblem, x_log: np.ndarray) -> list[str]:

@@ -18,7 +18,6 @@ CSV_MAX_ROWS = 200_000
 
 def sweep_npz_arrays(results) -> dict[str, Any]:
     """The arrays of sweep.npz: shared grids, then ``<model>.<axis>.<quantity>`` per result."""
-    import numpy as np
 
     first = results[0]
     arrays: dict[str, Any] = {
@@ -58,7 +57,6 @@ def sweep_npz_arrays(results) -> dict[str, Any]:
 
 def sweep_dpmi_csv(results) -> str:
     """model, axis, grip_force_N, frequency_Hz, modulus_Ns_per_m, phase_deg (tidy)."""
-    import numpy as np
 
     from handarm_cli.mechanics.impedance import phase_deg
 
@@ -122,7 +120,6 @@ def sweep_summary_csv(results) -> str:
 
 def sweep_modes_csv(results) -> str:
     """Per grip force and mode: undamped natural frequency (Hz) and modal damping ratio."""
-    import numpy as np
 
     out: list[list[Any]] = [
         ["model", "axis", "grip_force_N", "mode", "natural_frequency_Hz", "modal_damping_ratio"]
