@@ -34,8 +34,12 @@ FD_STEP = 1e-7
 # much per unit squared in the screen: a 1 % violation weighs like a 1e-2 objective change.
 PENALTY = 100.0
 # Two screened points are distinct when at least this far apart in the unit box (Euclidean
-# distance / sqrt(N)): polishing one basin twice is waste.
+# distance / sqrt(N)): polishing one basin twice is waste (the fit's search too).
 DISTINCT_RADIUS = 0.05
+# Polishes per restart, from the best distinct starts: measured on the fit, 8 find the best
+# basin in 24 of 24 restarts of every bundled fit, 4 in 11 of 12 of the grip-dependent one;
+# the design uses as many.
+POLISH_STARTS = 8
 # A point is feasible when every constraint is >= -FEASIBLE_TOL (relative units).
 FEASIBLE_TOL = 1e-6
 # SLSQP's convergence tolerance on the epigraph objective (log10 units: 1e-10 is ~2e-10
@@ -89,25 +93,25 @@ class SearchRun:
     evaluations: int
 
 
-def sobol_points(problem: BoxProblem, seed: int, count: int) -> np.ndarray:
-    """``count`` (rounded up to a power of two) scrambled-Sobol points in the log box."""
+def sobol_box(lower: np.ndarray, upper: np.ndarray, seed: int, count: int) -> np.ndarray:
+    """``count`` (rounded up to a power of two, where a Sobol sequence is balanced)
+    scrambled-Sobol points in the box ``[lower, upper]``: (P, N)."""
     m = max(1, math.ceil(math.log2(max(count, 2))))
-    u = qmc.Sobol(problem.n, scramble=True, seed=seed).random_base2(m)
-    return problem.lower + u * (problem.upper - problem.lower)
+    u = qmc.Sobol(len(lower), scramble=True, seed=seed).random_base2(m)
+    return lower + u * (upper - lower)
 
 
-def distinct_best(problem: BoxProblem, x: np.ndarray, score: np.ndarray, count: int) -> list[int]:
-    """Indices of up to ``count`` best-scoring points, pairwise at least DISTINCT_RADIUS apart."""
-    span = problem.upper - problem.lower
-    unit = (x - problem.lower) / np.where(span > 0, span, 1.0)
-    chosen: list[int] = []
-    for i in np.argsort(score, kind="stable"):
-        d = [np.linalg.norm(unit[i] - unit[j]) / math.sqrt(problem.n) for j in chosen]
-        if all(v >= DISTINCT_RADIUS for v in d):
-            chosen.append(int(i))
-        if len(chosen) == count:
-            break
-    return chosen
+def distinct_indices(unit: np.ndarray, order: np.ndarray, count: int) -> list[int]:
+    """Up to ``count`` indices from ``order`` (best first) whose points ``unit`` (P, N, in the
+    unit box) lie pairwise at least DISTINCT_RADIUS apart (Euclidean distance / sqrt(N))."""
+    radius = DISTINCT_RADIUS * math.sqrt(unit.shape[1])
+    keep: list[int] = []
+    for i in order:
+        if all(np.linalg.norm(unit[i] - unit[j]) >= radius for j in keep):
+            keep.append(int(i))
+            if len(keep) == count:
+                break
+    return keep
 
 
 def _jacobian(fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray) -> np.ndarray:
@@ -180,11 +184,13 @@ def run_once(
 
     The best is the feasible polish with the smallest objective, else the least violating.
     """
-    x = sobol_points(problem, seed, starts)
+    x = sobol_box(problem.lower, problem.upper, seed, starts)
     score = problem.objective(x) + PENALTY * problem.violation(x)
     evaluations = 1
     best: tuple[float, float, np.ndarray, str] | None = None
-    for i in distinct_best(problem, x, score, polish_starts):
+    span = problem.upper - problem.lower
+    unit = (x - problem.lower) / np.where(span > 0, span, 1.0)
+    for i in distinct_indices(unit, np.argsort(score, kind="stable"), polish_starts):
         xp, message, calls = polish(problem, x[i], maxiter)
         evaluations += calls
         viol = float(problem.violation(xp)[0])

@@ -21,10 +21,8 @@ from handarm_cli.studies.design.problem import (
     deflection_margin,
     for_objective,
 )
-from handarm_cli.studies.optimize import BoxProblem, SearchRun, search
+from handarm_cli.studies.optimize import POLISH_STARTS, BoxProblem, SearchRun, search
 
-# Polishes per restart (as the fit's search: the best distinct screened starts).
-POLISH_STARTS = 8
 # A parameter this close to a bound (log10 units, ~0.0002 %) sits on it.
 BOUND_TOL = 1e-6
 # A constraint this close to its limit (log10 units, ~0.1 %) binds.

@@ -26,7 +26,6 @@ from collections.abc import Callable
 
 import numpy as np
 from scipy.optimize import OptimizeResult, minimize
-from scipy.stats import qmc
 
 from handarm_cli.mechanics.chains import chain_static_deflection, lowest_natural_frequency
 from handarm_cli.studies.fit.problem import (
@@ -43,6 +42,7 @@ from handarm_cli.studies.fit.problem import (
     residuals,
     violation,
 )
+from handarm_cli.studies.optimize import POLISH_STARTS, distinct_indices, sobol_box
 
 # Batched Levenberg-Marquardt steps of every start. Measured (24 seeds of each bundled fit):
 # with 60, the best polished start of every restart lies in the global basin; with 40, the
@@ -62,12 +62,6 @@ MARQUARDT_FLOOR = 1e-3
 # The descent's Jacobians are formed in blocks of about this many entries (1 MB), which stay in
 # cache: measured ~2x faster than whole-batch temporaries for the grip-dependent fit.
 NORMAL_BLOCK_ENTRIES = 1 << 16
-# Polishes per restart, from the best distinct descended starts: measured, 8 find the best
-# basin in 24 of 24 restarts of every bundled fit, 4 in 11 of 12 of the grip-dependent one.
-POLISH_STARTS = 8
-# Two descended starts are distinct when at least this far apart in the unit box (Euclidean
-# distance / sqrt(N)): many starts descend into one basin, and polishing it twice is waste.
-DISTINCT_RADIUS = 0.05
 # SLSQP stops when the objective changes by less than this (absolute) and the constraints are
 # met to it. The objectives of interest are 1e-2..1e-1 (a recovery: -> 0), so 1e-12 is ~1e-11
 # relative, far below the 1e-6 the outputs resolve; with exact gradients it takes tens of
@@ -141,9 +135,7 @@ def screen(problem: FitProblem, target: FitTarget, seed: int, count: int) -> np.
         log10 parameters, P = 2**ceil(log2(count)).
     """
     lo, hi = np.array(problem.log_bounds()).T
-    m_exp = int(np.ceil(np.log2(max(count, 2))))
-    u = qmc.Sobol(problem.n_params, scramble=True, seed=seed).random_base2(m_exp)
-    return repair((lo + u * (hi - lo)).T, problem, target.grips)
+    return repair(sobol_box(lo, hi, seed, count).T, problem, target.grips)
 
 
 def _penalised_cost(x_log: np.ndarray, problem: FitProblem, target: FitTarget) -> np.ndarray:
@@ -247,15 +239,7 @@ def descend(
 def _distinct(x_log: np.ndarray, order: np.ndarray, problem: FitProblem, count: int) -> list[int]:
     """Up to ``count`` indices from ``order`` (best first), each DISTINCT_RADIUS from the rest."""
     lo, hi = np.array(problem.log_bounds()).T
-    u = (x_log - lo[:, None]) / (hi - lo)[:, None]
-    radius = DISTINCT_RADIUS * np.sqrt(problem.n_params)
-    keep: list[int] = []
-    for i in order:
-        if all(np.linalg.norm(u[:, i] - u[:, j]) >= radius for j in keep):
-            keep.append(int(i))
-            if len(keep) == count:
-                break
-    return keep
+    return distinct_indices(((x_log - lo[:, None]) / (hi - lo)[:, None]).T, order, count)
 
 
 def polish(x0: np.ndarray, problem: FitProblem, target: FitTarget, maxiter: int) -> OptimizeResult:
