@@ -378,3 +378,46 @@ def check_overrides(grip_force_n: float | None, feed_force_n: float | None) -> N
     """Command-line force overrides must be finite and >= 0 N (file ``command line``)."""
     options = {"--grip-force": grip_force_n, "--feed-force": feed_force_n}
     check_value({k: v for k, v in options.items() if v is not None}, OPTIONS, "command line")
+
+
+@dataclass(frozen=True)
+class SearchSettings:
+    """A seeded search's settings (``optimizer:`` of a fit or design config, docs/fit.md)."""
+
+    seed: int
+    restarts: int
+    maxiter: int
+    popsize: int
+    near_tolerance: float
+
+
+_SEARCH_NOUNS = {"restarts": "restarts", "popsize": "starts per parameter (popsize)",
+                 "maxiter": "iterations (maxiter)"}  # fmt: skip
+
+
+def search_settings(
+    doc: LocatedDocument, overrides: Mapping[str, int | None] | None = None
+) -> SearchSettings:
+    """The ``optimizer:`` block with its defaults, command-line ``overrides`` (``--restarts``,
+    ``--seed``) winning, each within its limit and every seed a restart uses (seed + i) below
+    2^32; an error names the option or the key at fault."""
+    opt = doc.data.get("optimizer") or {}
+    given = {k: v for k, v in (overrides or {}).items() if v is not None}
+
+    def setting(key: str) -> Any:
+        return given[key] if key in given else opt.get(key, default(f"fit_{key}"))
+
+    def error(key: str) -> Callable[[str], SpecError]:
+        if key in given:
+            return lambda message: SpecError("command line", f"--{key}", message)
+        return lambda message: doc.error(("optimizer", key), message)
+
+    for key, noun in _SEARCH_NOUNS.items():
+        within_limit(int(setting(key)), f"fit_{key}", noun, error(key))
+    last = int(setting("seed")) + int(setting("restarts")) - 1
+    if last > limit("seed"):
+        raise error("seed")(f"seed + restarts - 1 = {last} exceeds {limit('seed')}: seeds are "
+                            "32-bit (limit seed)")  # fmt: skip
+    return SearchSettings(int(setting("seed")), int(setting("restarts")),
+                          int(setting("maxiter")), int(setting("popsize")),
+                          float(setting("near_tolerance")))  # fmt: skip

@@ -7,11 +7,10 @@ entries into :class:`~handarm_cli.studies.design.problem.Variable` objects in SI
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from pathlib import Path
 
-from handarm_cli.defaults import default, limit
+from handarm_cli.defaults import default
 from handarm_cli.inputs.design_schema import DESIGN
 from handarm_cli.inputs.tool_spec import load_tool
 from handarm_cli.inputs.units import si_factor
@@ -25,6 +24,7 @@ from handarm_cli.studies.config_common import (
     output_origin,
     pdf_flag,
     refuse_other_kind,
+    search_settings,
     within_limit,
 )
 from handarm_cli.studies.couple.config import load_hands, resolve
@@ -58,21 +58,6 @@ class DesignConfig:
     def inputs(self) -> tuple[Path, ...]:
         """Files the design reads after loading: the tool file again, for the designed copy."""
         return (self.tool_file,)
-
-
-def _search_limits(doc: LocatedDocument) -> None:
-    """The search within the fit's limits (restarts, popsize, maxiter; 32-bit seeds)."""
-    opt = doc.data.get("optimizer") or {}
-    for key, noun in (("restarts", "restarts"), ("popsize", "starts per parameter (popsize)"),
-                      ("maxiter", "iterations (maxiter)")):  # fmt: skip
-        value = int(opt.get(key, default(f"fit_{key}")))
-        within_limit(value, f"fit_{key}", noun, functools.partial(doc.error, ("optimizer", key)))
-    last = int(opt.get("seed", default("fit_seed"))) + int(
-        opt.get("restarts", default("fit_restarts"))
-    )
-    if last - 1 > limit("seed"):
-        raise doc.error(("optimizer", "seed"), f"seed + restarts - 1 = {last - 1} exceeds "
-                        f"{limit('seed')}: seeds are 32-bit (limit seed)")  # fmt: skip
 
 
 def _variable(doc: LocatedDocument, i: int, tool: ToolModel, axes: tuple[str, ...]) -> Variable:
@@ -121,7 +106,7 @@ def load_design_config(path: str | Path, output_dir: str | Path | None = None) -
     doc = read_yaml(path)
     refuse_other_kind(doc, "design")
     validate(doc, DESIGN)
-    _search_limits(doc)
+    search = search_settings(doc)
     data = doc.data
     base = Path(path).resolve().parent
     tool_file = Path(data["tool"]) if Path(data["tool"]).is_absolute() else base / data["tool"]
@@ -157,7 +142,6 @@ def load_design_config(path: str | Path, output_dir: str | Path | None = None) -
             float(block.get("feed_force_N", default("feed_force_N"))),
             float(block["max_mm"]) * 1e-3,
         )
-    opt = data.get("optimizer") or {}
     return DesignConfig(
         file=str(path),
         tool_file=tool_file,
@@ -168,11 +152,11 @@ def load_design_config(path: str | Path, output_dir: str | Path | None = None) -
         variables=variables,
         objective=objective,
         deflection=lim,
-        seed=int(opt.get("seed", default("fit_seed"))),
-        restarts=int(opt.get("restarts", default("fit_restarts"))),
-        maxiter=int(opt.get("maxiter", default("fit_maxiter"))),
-        popsize=int(opt.get("popsize", default("fit_popsize"))),
-        near_tolerance=float(opt.get("near_tolerance", default("fit_near_tolerance"))),
+        seed=search.seed,
+        restarts=search.restarts,
+        maxiter=search.maxiter,
+        popsize=search.popsize,
+        near_tolerance=search.near_tolerance,
         output_dir=output_folder(base, data, output_dir, str(path)),
         pdf=pdf_flag(data),
         output_origin=output_origin(doc, output_dir, str(path)),

@@ -17,8 +17,7 @@ from typing import Any
 import numpy as np
 
 from handarm_cli.criteria.bands import Envelope, third_octave_centres
-from handarm_cli.defaults import default, limit
-from handarm_cli.errors import SpecError
+from handarm_cli.defaults import default
 from handarm_cli.inputs.band_files import load_envelope
 from handarm_cli.inputs.config_schemas import OPTIONS
 from handarm_cli.inputs.fit_schema import FIT
@@ -34,6 +33,7 @@ from handarm_cli.studies.config_common import (
     output_folder,
     output_origin,
     required_data_file,
+    search_settings,
     within_limit,
 )
 from handarm_cli.studies.fit import target as targets
@@ -186,14 +186,9 @@ def load_fit_config(
     doc = read_yaml(path)
     validate(doc, FIT)
     data = doc.data
-    opt = data.get("optimizer", {})
-
-    def setting(key: str, override: int | None = None) -> Any:
-        return override if override is not None else opt.get(key, default(f"fit_{key}"))
-
     check_frequency_count(doc)
     _check_target_count(doc)
-    _check_search(doc, setting, {"restarts": restarts, "seed": seed})
+    search = search_settings(doc, {"restarts": restarts, "seed": seed})
     base = Path(path).resolve().parent
     f = _frequencies(doc)
     target, envelope = _target(doc, base, f)
@@ -204,11 +199,11 @@ def load_fit_config(
         envelope=envelope,
         axis=data["target"].get("axis", default("fit_axis")),
         problems=problems,
-        seed=int(setting("seed", seed)),
-        restarts=int(setting("restarts", restarts)),
-        maxiter=int(setting("maxiter")),
-        popsize=int(setting("popsize")),
-        near_tolerance=float(setting("near_tolerance")),
+        seed=search.seed,
+        restarts=search.restarts,
+        maxiter=search.maxiter,
+        popsize=search.popsize,
+        near_tolerance=search.near_tolerance,
         output_dir=output_folder(base, data, output_dir, str(path)),
         output_origin=output_origin(doc, output_dir, str(path)),
     )
@@ -221,29 +216,3 @@ def _check_target_count(doc: LocatedDocument) -> None:
         if isinstance(tgt.get(key), list):
             within_limit(len(tgt[key]), "grip_points", "targets",
                          functools.partial(doc.error, ("target", key)))  # fmt: skip
-
-
-_NOUNS = {"restarts": "restarts", "popsize": "starts per parameter (popsize)",
-          "maxiter": "iterations (maxiter)"}  # fmt: skip
-
-
-def _check_search(doc: LocatedDocument, setting: Any, overrides: dict[str, int | None]) -> None:
-    """The search within its limits, command-line overrides included, and every seed a
-    restart uses (seed + i) below 2^32."""
-    for key in ("restarts", "popsize", "maxiter"):
-        given = overrides.get(key)
-
-        def error(message: str, key: str = key, given: int | None = given) -> SpecError:
-            if given is not None:
-                return SpecError("command line", f"--{key}", message)
-            return doc.error(("optimizer", key), message)
-
-        within_limit(int(setting(key, given)), f"fit_{key}", _NOUNS[key], error)
-    last = int(setting("seed", overrides["seed"])) + int(setting("restarts", overrides["restarts"]))
-    if last - 1 > limit("seed"):
-        where = "--seed" if overrides["seed"] is not None else "optimizer.seed"
-        message = (f"seed + restarts - 1 = {last - 1} exceeds {limit('seed')}: seeds are "
-                   "32-bit (limit seed)")  # fmt: skip
-        if overrides["seed"] is not None:
-            raise SpecError("command line", where, message)
-        raise doc.error(("optimizer", "seed"), message)
