@@ -457,3 +457,29 @@ def test_files_and_ids_on_the_command_line(tmp_path):
         res = CliRunner().invoke(main, ["couple", *args, "--out", str(tmp_path / "x")])
         assert res.exit_code == 2 and message in res.stderr, (args, res.stderr)
         assert not (tmp_path / "x").exists()
+
+
+def test_a_hand_dpmi_is_computed_once_per_axis_and_frequencies(monkeypatch):
+    """Bare-handed, with each glove and in each glove's screening, the study asks for the same
+    DPMI: it is computed once per axis and set of frequencies."""
+    import handarm_cli.studies.couple.hands as hands_mod
+    from handarm_cli import load_model
+    from handarm_cli.inputs.glove_spec import load_glove
+    from handarm_cli.inputs.tool_spec import load_tool
+    from handarm_cli.studies.couple.compute import Exposure, couple_all
+    from handarm_cli.studies.couple.hands import model_hand
+
+    calls = []
+    real = hands_mod.mechanics_dpmi
+
+    def counted(*args, **kw):
+        calls.append(1)
+        return real(*args, **kw)
+
+    monkeypatch.setattr(hands_mod, "mechanics_dpmi", counted)
+    tool = load_tool(CONFIGS / "tools" / "demo-grinder.yaml")
+    hand = model_hand(load_model(CONFIGS / "models" / "gurram-4dof.yaml"), "g")
+    gloves = tuple(load_glove(CONFIGS / "gloves" / f"demo-{g}-glove.yaml") for g in ("gel", "air"))
+    res = couple_all([tool], [hand], ("xh", "yh", "zh"), 25.0, Exposure(hours=2.0), gloves)
+    assert len(calls) == 3 + 3  # the tool's lines and the screening bands, per axis
+    assert len(res.outcomes) == 3 * (1 + 1 + 2) and len(res.gloves) == 2 * 3

@@ -29,7 +29,7 @@ from handarm_cli.mechanics.glove import (
 )
 from handarm_cli.mechanics.model import AXES
 from handarm_cli.mechanics.tool import ToolAxis, ToolModel
-from handarm_cli.studies.couple.hands import NO_HAND, Hand, outside
+from handarm_cli.studies.couple.hands import NO_HAND, ComplexArray, Hand, outside
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -159,6 +159,7 @@ def axis_outcome(
     grip_force_n: float,
     glove: GloveAxis | None = None,
     glove_id: str = "none",
+    hand_dpmi: ComplexArray | None = None,
 ) -> AxisOutcome:
     """The coupled response of one tool axis with one hand (or none), bare or gloved.
 
@@ -180,7 +181,7 @@ def axis_outcome(
         r = coupled_response(f, m, c, k, tool_axis.handle, tool_axis.excitation_at, force)
         acc = r.handle_acceleration_m_s2
     else:
-        z = hand.dpmi(tool_axis.axis, f, grip_force_n)
+        z = hand.dpmi(tool_axis.axis, f, grip_force_n) if hand_dpmi is None else hand_dpmi
         missing = ~np.isfinite(z)
         if hand.kind == "model":
             extrapolated = outside(f, hand.range_hz)
@@ -420,14 +421,17 @@ class GloveScreeningResult:
         return None if self.tr_h is None else bool(self.tr_h < TR_H_LIMIT)
 
 
-def screen_glove(glove: Glove, hand: Hand, axis: str, grip_force_n: float) -> GloveScreeningResult:
+def screen_glove(
+    glove: Glove, hand: Hand, axis: str, grip_force_n: float, dpmi: HandDpmi | None = None
+) -> GloveScreeningResult:
     """TR of ``glove`` with ``hand`` along ``axis`` and its ISO 10819-style means.
 
     A band where the hand is not known (a reference outside its range) leaves both means
-    undetermined (None) if it falls in their range.
+    undetermined (None) if it falls in their range. ``dpmi`` (default: ``hand.dpmi``) gives
+    the hand's DPMI, e.g. remembered over the gloves of a study (:func:`remembered_dpmi`).
     """
     f = third_octave_centres(*SCREENING_BANDS_HZ)
-    z = hand.dpmi(axis, f, grip_force_n)
+    z = (dpmi or _fresh)(hand, axis, f, grip_force_n)
     missing = ~np.isfinite(z)
     tr = np.full(f.shape, np.nan)
     tr[~missing] = transmissibility(f[~missing], z[~missing], glove.axis(axis))
@@ -442,6 +446,31 @@ def screen_glove(glove: Glove, hand: Hand, axis: str, grip_force_n: float) -> Gl
     )  # fmt: skip
 
 
+#: A hand's DPMI (N s/m) along an axis at frequencies (Hz) and a grip force (N).
+HandDpmi = Callable[[Hand, str, np.ndarray, float], ComplexArray]
+
+
+def _fresh(hand: Hand, axis: str, frequency_hz: np.ndarray, grip_force_n: float) -> ComplexArray:
+    return hand.dpmi(axis, frequency_hz, grip_force_n)
+
+
+def remembered_dpmi() -> HandDpmi:
+    """``Hand.dpmi`` computed once per hand, axis, frequencies and grip force: a study asks
+    for the same DPMI bare-handed, with every glove and for every glove's screening."""
+    known: dict[tuple[str, str, bytes, float], ComplexArray] = {}
+
+    def dpmi(hand: Hand, axis: str, frequency_hz: np.ndarray, grip_force_n: float) -> ComplexArray:
+        f = np.asarray(frequency_hz, dtype=float)
+        key = (hand.id, axis, f.tobytes(), float(grip_force_n))
+        if key not in known:
+            z = hand.dpmi(axis, f, grip_force_n)
+            z.setflags(write=False)  # shared by every caller: none may change it
+            known[key] = z
+        return known[key]
+
+    return dpmi
+
+
 def _tool_hand(
     tool: ToolModel,
     hand: Hand,
@@ -449,6 +478,7 @@ def _tool_hand(
     grip_force_n: float,
     exposure: Exposure,
     glove: Glove | None,
+    dpmi: HandDpmi,
 ) -> tuple[list[AxisOutcome], Total | None]:
     gid = "none" if glove is None else glove.id
     mine = [
@@ -459,6 +489,9 @@ def _tool_hand(
             grip_force_n,
             None if glove is None else glove.axis(ta.axis),
             gid,
+            None
+            if hand.kind == "none"
+            else dpmi(hand, ta.axis, ta.excitation.frequencies, grip_force_n),
         )
         for ta in tool.axes
         if ta.axis in axes
@@ -501,10 +534,11 @@ def couple_all(
 
     outcomes: list[AxisOutcome] = []
     totals: list[Total] = []
+    dpmi = remembered_dpmi()
     for tool in tools:
         for glove in (None, *gloves):
             for hand in ([NONE] if glove is None else []) + list(hands):
-                mine, tot = _tool_hand(tool, hand, axes, grip_force_n, exposure, glove)
+                mine, tot = _tool_hand(tool, hand, axes, grip_force_n, exposure, glove, dpmi)
                 outcomes += mine
                 if tot is not None:
                     totals.append(tot)
@@ -519,7 +553,7 @@ def couple_all(
         pool = [replace(t, glove=glove_id) if t.hand == NO_HAND else t for t in pool]
         spreads += [s for tool in tools if (s := spread(tool.id, pool, models, glove_id))]
     screening = [
-        screen_glove(g, h, a, grip_force_n)
+        screen_glove(g, h, a, grip_force_n, dpmi)
         for g in gloves
         for h in hands
         for a in g.axis_names
