@@ -117,7 +117,6 @@ _VERDICT: dict[str, Any] = {
         "text": {"type": "string"},
     },
 }
-VERDICT_KEYS = tuple(_VERDICT["properties"])
 
 
 def _verdicts_schema() -> dict[str, Any]:

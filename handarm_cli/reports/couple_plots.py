@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from handarm_cli.formatting import axis_text
 from handarm_cli.reports.plot_parts import (
     decimate,
     dot,
@@ -47,8 +48,6 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-#: Axis names with a Unicode subscript (no mathtext parse per label).
-AXIS_TEXT: dict[str, str] = {"xh": "x\u2095", "yh": "y\u2095", "zh": "z\u2095"}
 #: One open marker per hand model (cycled beyond ten), so that coinciding lines stay apart.
 HAND_MARKERS: tuple[str, ...] = ("o", "s", "^", "D", "v", "<", ">", "p", "h", "P")
 #: Height (in) of one row of spectrum panels, of a bar in a bar chart, of the TR panels.
@@ -57,7 +56,6 @@ BAR_IN = 0.2
 TR_PANEL_IN = 2.6
 #: Legend columns of every figure here (hand labels are up to ~35 characters).
 LEGEND_COLUMNS = 3
-TOOL_ALONE = "none"
 #: The range of ISO 10819:2013 shaded behind TR (M, H): light, distinct from the envelope grey.
 RANGE_FILLS = ("#E8F1F8", "#FBEDE3")
 
@@ -199,7 +197,7 @@ def spectra_figure(rows: Sequence[SpectraRow], looks: Mapping[str, Look], title:
             log_frequency_axis(ax, (f_lo, f_hi))
             ax.set_ylabel(f"{what} (m/s\u00b2)", fontsize=LABEL_PT)
             letter = chr(ord("a") + 2 * i + j)
-            ax.set_title(f"({letter}) {AXIS_TEXT.get(row.axis, row.axis)}: handle {what}",
+            ax.set_title(f"({letter}) {axis_text(row.axis)}: handle {what}",
                          loc="left", fontsize=LABEL_PT)  # fmt: skip
             finish_axes(ax)
     return finish_figure(fig, handles, labels, LEGEND_COLUMNS, title)
@@ -352,7 +350,7 @@ def transmissibility_figure(
         ax.axhline(1.0, color="#000000", linewidth=0.6, zorder=1)
         log_frequency_axis(ax, (f_lo, f_hi))
         ax.set_ylim(0.0, top)
-        ax.set_title(f"({'abc'[i % 3]}) {AXIS_TEXT.get(axis, axis)}", loc="left",
+        ax.set_title(f"({'abc'[i % 3]}) {axis_text(axis)}", loc="left",
                      fontsize=LABEL_PT)  # fmt: skip
         finish_axes(ax)
     axs[0].set_ylabel("Transmissibility TR (palm / handle)", fontsize=LABEL_PT)

@@ -42,11 +42,11 @@ def hz_list(values: Sequence[float]) -> str:
     return f"{', '.join(human(f, 5) for f in values)} Hz" if values else ""
 
 
-def yes_no(flag: bool | None) -> tuple[str, str]:
-    """Cell text and CSS class of a verdict (None: undetermined)."""
+def verdict_class(flag: bool | None) -> str:
+    """CSS class of a verdict cell (None: undetermined)."""
     if flag is None:
-        return MISSING, "na"
-    return ("meets", "pass") if flag else ("fails", "fail")
+        return "na"
+    return "pass" if flag else "fail"
 
 
 def _lines_note(outcomes: Sequence[Any], attr: str) -> str:
@@ -226,8 +226,8 @@ def _verdict_findings(counts: Sequence[VerdictCount]) -> list[Finding]:
         ]
         out.append(Finding(
             f"Glove {glove}, ISO 10819-style screening:",
-            "hand models by which it meets both TR_M < 0.90 and TR_H < 0.60 (a model-based "
-            "estimate): " + "; ".join(parts) + ".",
+            f"hand models by which it meets both TR_M < {fixed(TR_M_LIMIT)} and TR_H < "
+            f"{fixed(TR_H_LIMIT)} (a model-based estimate): " + "; ".join(parts) + ".",
         ))  # fmt: skip
     return out
 
@@ -262,7 +262,7 @@ def screening_rows(
                 cells += [{"text": "no axis", "cls": "na"}] * 2
                 continue
             for value, ok in ((g.tr_m, g.meets_tr_m), (g.tr_h, g.meets_tr_h)):
-                cells.append({"text": human(value, 3), "cls": yes_no(ok)[1]})
+                cells.append({"text": human(value, 3), "cls": verdict_class(ok)})
         first = next(iter(mine.values()))
         rows.append({
             "label": labels[hand], "cells": cells,

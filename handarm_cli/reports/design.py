@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from handarm_cli._version import __version__
-from handarm_cli.formatting import MISSING, human, today
+from handarm_cli.formatting import human, today
 from handarm_cli.reports.figure_jobs import FigureJob, FigureRun
 from handarm_cli.reports.render import FigureOut, PdfPart, config_digest, print_pdf, render_html
 from handarm_cli.studies.design.landscape import (
@@ -329,7 +329,6 @@ def design_context(
                   for v in doc["variables"]],
         "per_hand": _per_hand_rows(doc, labels),
         "figures": figs, "designed_tool": f"{doc['tool']['id']}-designed.yaml",
-        "no_value": MISSING,
     }  # fmt: skip
 
 

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any, TypeGuard
 
 import numpy as np
 
+from handarm_cli.formatting import axis_text
 from handarm_cli.reports.plot_parts import decade_limits, log_ticks
 from handarm_cli.reports.theme import (
     FONT_PT,
@@ -27,8 +28,6 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 AXIS_MARKERS: dict[str, str] = {"xh": "o", "yh": "s", "zh": "^"}
-#: Axis names with a Unicode subscript: 33 annotations in mathtext would cost a parse each.
-AXIS_TEXT: dict[str, str] = {"xh": "x\u2095", "yh": "y\u2095", "zh": "z\u2095"}
 #: Blank row-heights between model groups.
 GROUP_GAP = 0.5
 
@@ -77,7 +76,7 @@ def _draw_row(
     from matplotlib.transforms import blended_transform_factory
 
     marker = AXIS_MARKERS.get(axis, "D")
-    axis_text = AXIS_TEXT.get(axis, axis)
+    axis_label = axis_text(axis)
     if _drawable(value):
         ax.plot([x_left, value], [y, y], color=style.colour, linewidth=1.2, zorder=2)
         ax.plot(
@@ -92,7 +91,7 @@ def _draw_row(
             zorder=3,
         )
         ax.annotate(
-            f"{axis_text} {value:.3g} mm",
+            f"{axis_label} {value:.3g} mm",
             (value, y),
             xytext=(6, 0),
             textcoords="offset points",
@@ -106,7 +105,7 @@ def _draw_row(
         ax.text(
             0.01,
             y,
-            f"{axis_text}: {reason}",
+            f"{axis_label}: {reason}",
             transform=blended_transform_factory(ax.transAxes, ax.transData),
             va="center",
             fontsize=FONT_PT,
@@ -174,7 +173,7 @@ def _axis_legend(fig: Figure, groups: _Rows, threshold_text: str) -> None:
         )
         for a in present
     ]
-    legend_text = [f"{AXIS_TEXT[a]} axis" for a in present]
+    legend_text = [f"{axis_text(a)} axis" for a in present]
     handles.append(Line2D([], [], color=THRESHOLD_COLOUR, linestyle="--", linewidth=1.2))
     legend_text.append(threshold_text)
     fig.legend(

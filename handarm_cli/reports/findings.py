@@ -15,10 +15,6 @@ from handarm_cli.criteria.suitability import static_criterion
 from handarm_cli.formatting import axis_text, count, human
 from handarm_cli.studies.evaluate.table2 import FOLLOWS_REL, follows_text
 
-#: The Table 2 tolerance, for modules that imported it from here: one tolerance everywhere,
-#: :data:`handarm_cli.studies.evaluate.table2.FOLLOWS_REL` (with ``FOLLOWS_ABS``).
-HIGHLIGHT_REL = FOLLOWS_REL
-
 QUANTITY_PLURAL = {"natural_frequency": "natural frequencies", "static_deflection": "deflections"}
 
 
