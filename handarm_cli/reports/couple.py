@@ -9,6 +9,7 @@ shows (strings, lists and dicts; the rows from :mod:`handarm_cli.reports.couple_
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -29,14 +30,13 @@ from handarm_cli.reports.couple_tables import (
     spread_text,
     verdict_key,
 )
-from handarm_cli.reports.figure_jobs import FigureJob, FigureRun
+from handarm_cli.reports.figure_jobs import FigureJob
 from handarm_cli.reports.render import (
     FigureOut,
     PdfPart,
     config_digest,
     envelope_label,
-    print_pdf,
-    render_html,
+    write_report_files,
 )
 from handarm_cli.studies.couple.hands import NO_HAND, NONE
 from handarm_cli.studies.couple.outputs import standards_json
@@ -452,15 +452,6 @@ def write_couple_report(run: Any, out_dir: Path, pdf: bool = True) -> None:
     pdf : bool, optional
         Whether to print report.pdf (the config's ``report: {pdf: ...}``).
     """
-    tpl = "couple.html.j2"
-    with FigureRun(figure_jobs(run), out_dir / "figures") as fig_run:
-        if pdf:
-
-            def part_html(part: str, page_start: int | None, src: Callable[[str], str]) -> str:
-                ctx = {**couple_context(run, None, src), "for_pdf": True}
-                return render_html({**ctx, "part": part, "page_start": page_start}, tpl)
-
-            print_pdf(out_dir / "report.pdf", PDF_PARTS, part_html, fig_run)
-        svgs = fig_run.svgs()
-    ctx = {**couple_context(run, svgs), "for_pdf": False, "part": "all", "page_start": None}
-    (out_dir / "index.html").write_text(render_html(ctx, tpl), encoding="utf-8")
+    write_report_files(figure_jobs(run), out_dir, functools.partial(couple_context, run),
+                       "index.html", "couple.html.j2",
+                       ("report.pdf", PDF_PARTS) if pdf else None)  # fmt: skip

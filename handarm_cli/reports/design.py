@@ -9,14 +9,15 @@ data ``templates/design.html.j2`` shows; :func:`write_design_report` draws the f
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 from handarm_cli._version import __version__
 from handarm_cli.formatting import human, today
-from handarm_cli.reports.figure_jobs import FigureJob, FigureRun
-from handarm_cli.reports.render import FigureOut, PdfPart, config_digest, print_pdf, render_html
+from handarm_cli.reports.figure_jobs import FigureJob
+from handarm_cli.reports.render import FigureOut, PdfPart, config_digest, write_report_files
 from handarm_cli.studies.design.landscape import (
     REACHED_FRACTION,
     Landscape,
@@ -347,15 +348,6 @@ def write_design_report(run: Any, out_dir: Path, pdf: bool = True) -> None:
     """
     land = design_landscape(run)
     doc = design_document(run)
-    tpl = "design.html.j2"
-    with FigureRun(figure_jobs(run, doc, land), out_dir / "figures") as fig_run:
-        if pdf:
-
-            def part_html(part: str, page_start: int | None, src: Callable[[str], str]) -> str:
-                ctx = {**design_context(run, land, None, src), "for_pdf": True}
-                return render_html({**ctx, "part": part, "page_start": page_start}, tpl)
-
-            print_pdf(out_dir / "design.pdf", PDF_PARTS, part_html, fig_run)
-        svgs = fig_run.svgs()
-    ctx = {**design_context(run, land, svgs), "for_pdf": False, "part": "all", "page_start": None}
-    (out_dir / "design.html").write_text(render_html(ctx, tpl), encoding="utf-8")
+    write_report_files(figure_jobs(run, doc, land), out_dir,
+                       functools.partial(design_context, run, land), "design.html",
+                       "design.html.j2", ("design.pdf", PDF_PARTS) if pdf else None)  # fmt: skip

@@ -24,7 +24,7 @@ from handarm_cli.reports.evaluate_tables import (
     thresholds,
     verdict_row,
 )
-from handarm_cli.reports.figure_jobs import FigureJob, FigureRun
+from handarm_cli.reports.figure_jobs import FigureJob
 from handarm_cli.reports.findings import band_builders, findings
 from handarm_cli.reports.render import (
     FigureOut,
@@ -32,8 +32,7 @@ from handarm_cli.reports.render import (
     config_digest,
     envelope_label,
     model_label,
-    print_pdf,
-    render_html,
+    write_report_files,
 )
 from handarm_cli.studies.evaluate.table2 import follows_text
 
@@ -248,19 +247,10 @@ def write_report(ev: Any, out_dir: Path) -> None:
     out_dir : pathlib.Path
         The (staged) output folder; ``figures/`` is created in it.
     """
-    ctx = report_context(ev)
-    with FigureRun(figure_jobs(ev), out_dir / "figures") as run:
-        if ev.config.pdf:
+    ctx = report_context(ev)  # once: only the figures differ between the PDF and the HTML
 
-            def part_html(part: str, page_start: int | None, src: Callable[[str], str]) -> str:
-                return render_html(
-                    {**ctx, **figure_context(ev, None, src), "for_pdf": True, "part": part,
-                     "page_start": page_start}
-                )  # fmt: skip
+    def context(svgs: Mapping[str, str] | None, src: Callable[[str], str] | None) -> dict[str, Any]:
+        return {**ctx, **figure_context(ev, svgs, src)}
 
-            print_pdf(out_dir / "report.pdf", PDF_PARTS, part_html, run)
-        svgs = run.svgs()
-    html = render_html(
-        {**ctx, **figure_context(ev, svgs), "for_pdf": False, "part": "all", "page_start": None}
-    )
-    (out_dir / "index.html").write_text(html, encoding="utf-8")
+    write_report_files(figure_jobs(ev), out_dir, context, "index.html",
+                       pdf=("report.pdf", PDF_PARTS) if ev.config.pdf else None)  # fmt: skip

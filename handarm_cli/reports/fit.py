@@ -7,6 +7,7 @@ One section per structure size. :func:`fit_context` turns the fit summaries into
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -16,14 +17,13 @@ import numpy as np
 from handarm_cli._version import __version__
 from handarm_cli.formatting import MISSING, axis_text, human, percent, plain, today
 from handarm_cli.mechanics.impedance import phase_deg
-from handarm_cli.reports.figure_jobs import FigureJob, FigureRun
+from handarm_cli.reports.figure_jobs import FigureJob
 from handarm_cli.reports.render import (
     FigureOut,
     PdfPart,
     config_digest,
     envelope_label,
-    print_pdf,
-    render_html,
+    write_report_files,
 )
 
 
@@ -255,15 +255,6 @@ def write_fit_report(cfg: Any, summaries: list[Any], out_dir: Path) -> None:
     ids += [f"{sm.model_id}#{i}" for sm in summaries for i in range(n_tags)]
     styles = model_styles(ids)
     jobs = [job for sm in summaries for job in section_jobs(cfg, sm, styles)]
-    tpl = "fit.html.j2"
-    with FigureRun(jobs, out_dir / "figures") as run:
-
-        def part_html(part: str, page_start: int | None, src: Callable[[str], str]) -> str:
-            ctx = {**fit_context(cfg, summaries, None, src), "for_pdf": True}
-            return render_html({**ctx, "part": part, "page_start": page_start}, tpl)
-
-        # one part: the fit's figures sit between its tables
-        print_pdf(out_dir / "fit.pdf", (PdfPart("all", figures=True),), part_html, run)
-        svgs = run.svgs()
-    ctx = {**fit_context(cfg, summaries, svgs), "for_pdf": False, "part": "all"}
-    (out_dir / "fit.html").write_text(render_html({**ctx, "page_start": None}, tpl), "utf-8")
+    # one PDF part: the fit's figures sit between its tables
+    write_report_files(jobs, out_dir, functools.partial(fit_context, cfg, summaries), "fit.html",
+                       "fit.html.j2", ("fit.pdf", (PdfPart("all", figures=True),)))  # fmt: skip

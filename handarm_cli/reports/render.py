@@ -11,7 +11,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -236,3 +236,42 @@ def print_pdf(
         start += len(docs[i][1].pages)
     pages = [page for i in range(len(parts)) for page in docs[i][1].pages]
     docs[0][1].copy(pages).write_pdf(str(path))
+
+
+#: A report's context for its figures: ``context(svgs, src)`` with the inline SVGs by stem
+#: (the HTML) or None and ``src(stem)``, the URL of each figure's image (the PDF).
+ReportContext = Callable[[Mapping[str, str] | None, Callable[[str], str] | None], dict[str, Any]]
+
+
+def write_report_files(
+    jobs: Sequence[Any],
+    out_dir: Path,
+    context: ReportContext,
+    html_name: str,
+    template: str = "report.html.j2",
+    pdf: tuple[str, Sequence[PdfPart]] | None = None,
+) -> None:
+    """Draw ``jobs`` into ``out_dir/figures``, print the PDF while they are drawn (``pdf``: its
+    file name and parts, None for none), then write the HTML with the SVGs inline.
+
+    Every report's writer is this with its own figure jobs, context and names.
+    """
+    from handarm_cli.reports.figure_jobs import FigureRun
+
+    with FigureRun(jobs, out_dir / "figures") as run:
+        if pdf is not None:
+            name, parts = pdf
+
+            def part_html(part: str, page_start: int | None, src: Callable[[str], str]) -> str:
+                ctx = {
+                    **context(None, src),
+                    "for_pdf": True,
+                    "part": part,
+                    "page_start": page_start,
+                }
+                return render_html(ctx, template)
+
+            print_pdf(out_dir / name, parts, part_html, run)
+        svgs = run.svgs()
+    ctx = {**context(svgs, None), "for_pdf": False, "part": "all", "page_start": None}
+    (out_dir / html_name).write_text(render_html(ctx, template), encoding="utf-8")

@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -15,15 +16,14 @@ import numpy as np
 
 from handarm_cli._version import __version__
 from handarm_cli.formatting import MISSING, axis_text, human, percent, today
-from handarm_cli.reports.figure_jobs import FigureJob, FigureRun
+from handarm_cli.reports.figure_jobs import FigureJob
 from handarm_cli.reports.render import (
     FigureOut,
     PdfPart,
     config_digest,
     envelope_label,
     model_label,
-    print_pdf,
-    render_html,
+    write_report_files,
 )
 
 #: Figure kinds of each section, in order, with their captions.
@@ -198,15 +198,6 @@ def write_sweep_report(sw: Any, out_dir: Path) -> None:
     """
     labels = {m.id: model_label(m) for m in sw.models}
     jobs = [job for r in sw.results for job in section_jobs(sw, r, labels[r.model])]
-    tpl = "sweep.html.j2"
-    with FigureRun(jobs, out_dir / "figures") as run:
-        if sw.config.pdf:
-
-            def part_html(part: str, page_start: int | None, src: Callable[[str], str]) -> str:
-                ctx = {**sweep_context(sw, None, src), "for_pdf": True}
-                return render_html({**ctx, "part": part, "page_start": page_start}, tpl)
-
-            print_pdf(out_dir / "sweep.pdf", PDF_PARTS, part_html, run)
-        svgs = run.svgs()
-    ctx = {**sweep_context(sw, svgs), "for_pdf": False, "part": "all", "page_start": None}
-    (out_dir / "sweep.html").write_text(render_html(ctx, tpl), encoding="utf-8")
+    pdf = ("sweep.pdf", PDF_PARTS) if sw.config.pdf else None
+    write_report_files(jobs, out_dir, functools.partial(sweep_context, sw), "sweep.html",
+                       "sweep.html.j2", pdf)  # fmt: skip
