@@ -88,5 +88,7 @@ def reference_check(file: Path, limit_texts: tuple[str, ...]) -> None:
     for axis, e in env.axes.items():
         click.echo(
             f"  {axis}: {e.frequency_hz.size} rows, {hz_range(*e.range_hz)}"
-            + (", with mean" if e.has_mean else ", no mean (band centre used)")
+            + {"mean": ", with mean", "band centre": ", no mean (band centre used)"}.get(
+                e.mean_name, f", {e.mean_name}"
+            )
         )

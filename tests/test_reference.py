@@ -135,3 +135,29 @@ def test_reference_check_command(tmp_path):
     assert res.exit_code == 0 and "xh: 18 rows, 10-500 Hz" in res.output
     res = CliRunner().invoke(main, ["reference", "check", str(tmp_path / "nope.yaml")])
     assert res.exit_code == 2
+
+
+def test_a_band_with_one_mean_column_says_which_and_gives_it():
+    """Each mean column is optional: the band's mean is then the tabulated one of that column
+    and the band centre of the other, and every label says so (the fit target, a coupled
+    study's reference hand, the impedance criterion)."""
+    from handarm_cli.criteria.bands import Envelope, EnvelopeAxis
+    from handarm_cli.studies.couple.hands import reference_hand
+
+    f = np.array([10.0, 100.0])
+    lo, hi, plo, phi = np.array([10.0, 40.0]), np.array([40.0, 160.0]), np.zeros(2), [40.0, 20.0]
+    mm = np.array([25.0, 70.0])
+    only_mod = EnvelopeAxis(f, lo, hi, plo, np.array(phi), modulus_mean=mm)
+    assert only_mod.mean_name == "mean modulus, band-centre phase"
+    np.testing.assert_allclose(only_mod.mean_dpmi(f), mm * np.exp(1j * np.radians([20.0, 10.0])),
+                               rtol=1e-14)  # fmt: skip
+    only_ph = EnvelopeAxis(f, lo, hi, plo, np.array(phi), phase_mean=np.array([5.0, 6.0]))
+    assert only_ph.mean_name == "band-centre modulus, mean phase"
+    np.testing.assert_allclose(abs(only_ph.mean_dpmi(f)), np.sqrt(lo * hi), rtol=1e-14)
+    both = EnvelopeAxis(f, lo, hi, plo, np.array(phi), mm, np.array([5.0, 6.0]))
+    none = EnvelopeAxis(f, lo, hi, plo, np.array(phi))
+    assert (both.mean_name, none.mean_name) == ("mean", "band centre")
+    hand = reference_hand(Envelope("b", "made up", {"xh": only_mod}))
+    assert hand.label == "reference b (mean modulus, band-centre phase)"
+    mixed = reference_hand(Envelope("b", "made up", {"xh": both, "yh": none}))
+    assert mixed.label == "reference b (mean where tabulated, else band centre)"

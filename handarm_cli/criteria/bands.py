@@ -81,8 +81,21 @@ class EnvelopeAxis(Frozen):
         }
 
     @property
-    def has_mean(self) -> bool:
-        return self.modulus_mean is not None
+    def mean_name(self) -> str:
+        """What :meth:`at` gives as the mean: the tabulated mean, the band centre, or (each of
+        the two columns is optional) one of each."""
+        mod, ph = self.modulus_mean is not None, self.phase_mean is not None
+        if mod and ph:
+            return "mean"
+        if not mod and not ph:
+            return "band centre"
+        return "mean modulus, band-centre phase" if mod else "band-centre modulus, mean phase"
+
+    def mean_dpmi(self, frequency_hz: np.ndarray) -> np.ndarray:
+        """The band's mean as a DPMI, ``modulus_mean exp(j phase_mean)`` (N s/m), at
+        ``frequency_hz`` (interpolated as :meth:`at`; NaN outside the table)."""
+        band = self.at(frequency_hz)
+        return band["modulus_mean"] * np.exp(1j * np.radians(band["phase_mean"]))
 
 
 @dataclass(frozen=True)

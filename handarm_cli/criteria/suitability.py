@@ -166,15 +166,6 @@ def _runs(mask: np.ndarray, f: np.ndarray) -> list[tuple[float, float]]:
     return out
 
 
-def _reference_name(env: EnvelopeAxis) -> str:
-    mod, ph = env.modulus_mean is not None, env.phase_mean is not None
-    if mod and ph:
-        return "mean"
-    if not mod and not ph:
-        return "band centre"
-    return "mean modulus, band-centre phase" if mod else "band-centre modulus, mean phase"
-
-
 def impedance_criterion(
     frequency_hz: np.ndarray,
     dpmi: np.ndarray,
@@ -223,7 +214,7 @@ def impedance_criterion(
     band = envelope_axis.at(f)
     scored = np.isfinite(band["modulus_lower"])
     fs = f[scored]
-    reference = _reference_name(envelope_axis)
+    reference = envelope_axis.mean_name
     if fs.size == 0:
         return ImpedanceScore(
             passed=False,

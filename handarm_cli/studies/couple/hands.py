@@ -77,8 +77,7 @@ class Hand:
         if self.model is not None:
             return mechanics_dpmi(self.model.axes[axis].mechanics, f, grip_force_n)
         if self.envelope is not None:
-            band = self.envelope.axes[axis].at(f)
-            return band["modulus_mean"] * np.exp(1j * np.radians(band["phase_mean"]))
+            return self.envelope.axes[axis].mean_dpmi(f)
         raise ValueError("the tool alone has no DPMI")
 
 
@@ -89,7 +88,8 @@ def model_hand(model: HandArmModel, label: str) -> Hand:
 
 def reference_hand(envelope: Envelope) -> Hand:
     """A hand from a reference band's mean (its tabulated mean, or the band centre)."""
-    what = "mean" if all(e.has_mean for e in envelope.axes.values()) else "band centre"
+    names = {e.mean_name for e in envelope.axes.values()}
+    what = names.pop() if len(names) == 1 else "mean where tabulated, else band centre"
     return Hand(
         id=envelope.name,
         label=f"reference {envelope.name} ({what})",

@@ -60,12 +60,8 @@ def reference_target(
     lo, hi = e.range_hz
     if not _inside(frequency_hz, lo, hi):
         raise where(("frequency",), f"outside the reference's range {lo:g}-{hi:g} Hz")
-    band = e.at(frequency_hz)
-    z = band["modulus_mean"] * np.exp(1j * np.radians(band["phase_mean"]))
-    desc = (
-        f"{'mean' if e.has_mean else 'band centre'} of reference {envelope.name} "
-        f"({Path(name).name}), {axis}"
-    )
+    z = e.mean_dpmi(frequency_hz)
+    desc = f"{e.mean_name} of reference {envelope.name} ({Path(name).name}), {axis}"
     return FitTarget(frequency_hz, z, desc)
 
 
