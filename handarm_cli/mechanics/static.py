@@ -6,9 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# K is singular (a mechanism: no static stiffness path) when its smallest eigenvalue is this
-# small relative to its largest; round-off in assembling K is ~1e-16 relative.
-SINGULAR_RTOL = 1e-12
+from handarm_cli.mechanics.modal import null_count
 
 
 @dataclass(frozen=True)
@@ -45,18 +43,14 @@ def static_deflection(
     n = k.shape[0]
     keep = np.array([i for i in range(n) if i != reaction])
     kr = k[np.ix_(keep, keep)]
-    eig = np.linalg.eigvalsh(kr)
-    if eig.size == 0 or eig[0] <= SINGULAR_RTOL * max(eig[-1], np.finfo(float).tiny):
+    if kr.size == 0 or null_count(kr) > 0:  # a mechanism: K singular
         held = "" if reaction is None else " with the reaction dof held"
         return StaticDeflection(
             None,
             f"no static stiffness path{held}: K is singular (a rigid-body mode or a "
             "damper-only link), so the static deflection is unbounded",
         )
-    rhs = np.zeros(keep.size)
-    rhs[int(np.flatnonzero(keep == drive)[0])] = feed_force_n
-    x = np.linalg.solve(kr, rhs)
-    d = float(x[int(np.flatnonzero(keep == drive)[0])])
+    d = _deflection_at(kr, keep, drive, feed_force_n)
     if reaction is None:
         return StaticDeflection(d, "driving point relative to the fixed support")
     return StaticDeflection(d, "driving point relative to the reaction mass (held fixed)")
@@ -108,18 +102,22 @@ def skeleton_held_deflection(
                 frontier.append(int(j))
     keep = np.array(sorted(reach))
     kr = k[np.ix_(keep, keep)]
-    eig = np.linalg.eigvalsh(kr)
-    if eig[0] <= SINGULAR_RTOL * max(abs(eig[-1]), np.finfo(float).tiny):
+    if null_count(kr) > 0:
         return StaticDeflection(
             None,
             "with the skeleton held, the coupling to it has no static stiffness (a damper-only "
             "link): unbounded",
         )
-    rhs = np.zeros(keep.size)
-    at = int(np.flatnonzero(keep == drive)[0])
-    rhs[at] = feed_force_n
     return StaticDeflection(
-        float(np.linalg.solve(kr, rhs)[at]),
+        _deflection_at(kr, keep, drive, feed_force_n),
         "driving point relative to the skeleton held fixed (every mass and rotary inertia): "
         "the coupling at the handle alone",
     )
+
+
+def _deflection_at(kr: np.ndarray, keep: np.ndarray, drive: int, feed_force_n: float) -> float:
+    """The driving point's deflection (m) of ``kr x = F e_drive`` over the dofs ``keep``."""
+    at = int(np.flatnonzero(keep == drive)[0])
+    rhs = np.zeros(keep.size)
+    rhs[at] = feed_force_n
+    return float(np.linalg.solve(kr, rhs)[at])
