@@ -88,22 +88,25 @@ class ToolAxis:
 
     def stiffness_matrix(self) -> FloatArray:
         """Stiffness matrix K (N/m), (n, n)."""
-        return _assemble(self.n_dof, self.connections, "stiffness")
+        return assemble(self.n_dof, self.connections, [c.stiffness for c in self.connections])
 
     def damping_matrix(self) -> FloatArray:
         """Damping matrix C (N s/m), (n, n)."""
-        return _assemble(self.n_dof, self.connections, "damping")
+        return assemble(self.n_dof, self.connections, [c.damping for c in self.connections])
 
 
-def _assemble(n: int, connections: tuple[ToolConnection, ...], which: str) -> FloatArray:
-    out = np.zeros((n, n))
-    for c in connections:
-        v = float(getattr(c, which))
-        out[c.a, c.a] += v
+def assemble(n: int, connections: tuple[ToolConnection, ...], values: npt.ArrayLike) -> FloatArray:
+    """K or C of the connections with ``values`` (..., n_connections) (N/m or N s/m), batched
+    over the leading axes: (..., n, n). A connection to ground adds to its mass's diagonal."""
+    v = np.asarray(values, dtype=float).reshape(*np.shape(values)[:-1], len(connections))
+    out = np.zeros((*v.shape[:-1], n, n))
+    for e, c in enumerate(connections):
+        x = v[..., e]
+        out[..., c.a, c.a] += x
         if c.b is not None:
-            out[c.b, c.b] += v
-            out[c.a, c.b] -= v
-            out[c.b, c.a] -= v
+            out[..., c.b, c.b] += x
+            out[..., c.a, c.b] -= x
+            out[..., c.b, c.a] -= x
     return out
 
 

@@ -18,7 +18,7 @@ import numpy.typing as npt
 
 from handarm_cli.criteria import exposure as ex
 from handarm_cli.mechanics.coupling import coupled_response
-from handarm_cli.mechanics.tool import ToolAxis, ToolModel
+from handarm_cli.mechanics.tool import ToolAxis, ToolModel, assemble
 
 FloatArray = npt.NDArray[np.float64]
 ComplexArray = npt.NDArray[np.complex128]
@@ -120,16 +120,7 @@ def axis_matrices(
             target[:, idx] = x[:, j]
     m = np.zeros((s, n, n))
     m[:, np.arange(n), np.arange(n)] = masses
-    k = np.zeros((s, n, n))
-    c = np.zeros((s, n, n))
-    for e, conn in enumerate(ta.connections):
-        for mat, vals in ((k, k_c[:, e]), (c, c_c[:, e])):
-            mat[:, conn.a, conn.a] += vals
-            if conn.b is not None:
-                mat[:, conn.b, conn.b] += vals
-                mat[:, conn.a, conn.b] -= vals
-                mat[:, conn.b, conn.a] -= vals
-    return m, c, k
+    return m, assemble(n, ta.connections, c_c), assemble(n, ta.connections, k_c)
 
 
 def weighted_accelerations(problem: DesignProblem, x_log: npt.ArrayLike) -> FloatArray:
