@@ -22,11 +22,14 @@ H_RANGE_HZ = (200.0, 1250.0)
 #: ISO 10819:2013 acceptance: TR_M < 0.90 and TR_H < 0.60.
 TR_M_LIMIT = 0.90
 TR_H_LIMIT = 0.60
+#: The bands of both ranges together (nominal centres, Hz).
+SCREENING_BANDS_HZ = (M_RANGE_HZ[0], H_RANGE_HZ[1])
 
 #: What this screening is and is not (stated with every TR).
 SCREENING_CAVEAT = (
-    "model-based estimate in the manner of ISO 10819:2013 (TR_M < 0.90 over 25-200 Hz, "
-    "TR_H < 0.60 over 200-1250 Hz, arithmetic means of one-third-octave values): the "
+    f"model-based estimate in the manner of ISO 10819:2013 (TR_M < {TR_M_LIMIT:.2f} over "
+    f"{M_RANGE_HZ[0]:g}-{M_RANGE_HZ[1]:g} Hz, TR_H < {TR_H_LIMIT:.2f} over "
+    f"{H_RANGE_HZ[0]:g}-{H_RANGE_HZ[1]:g} Hz, arithmetic means of one-third-octave values): the "
     "transmissibility comes from a hand-arm model with the glove as a Kelvin element between "
     "handle and hand, not from the standard's measurement at the palm of human subjects"
 )
@@ -43,11 +46,21 @@ class GloveScreening:
 
     @property
     def meets_tr_m(self) -> bool:
-        return bool(self.tr_m < TR_M_LIMIT)
+        return bool(meets_tr_m(self.tr_m))
 
     @property
     def meets_tr_h(self) -> bool:
-        return bool(self.tr_h < TR_H_LIMIT)
+        return bool(meets_tr_h(self.tr_h))
+
+
+def meets_tr_m(tr_m: float | None) -> bool | None:
+    """Whether TR_M meets ISO 10819:2013's limit; None when TR_M is undetermined."""
+    return None if tr_m is None else bool(tr_m < TR_M_LIMIT)
+
+
+def meets_tr_h(tr_h: float | None) -> bool | None:
+    """Whether TR_H meets ISO 10819:2013's limit; None when TR_H is undetermined."""
+    return None if tr_h is None else bool(tr_h < TR_H_LIMIT)
 
 
 def screen(frequency_hz: npt.ArrayLike, transmissibility: npt.ArrayLike) -> GloveScreening:

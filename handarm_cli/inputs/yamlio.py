@@ -396,7 +396,4 @@ def read_text(path: str | Path, display: str | None = None) -> str:
 def read_yaml(path: str | Path, display: str | None = None) -> LocatedDocument:
     """Read and parse a YAML file; unreadable files give a :class:`SpecError` too."""
     name = display or str(path)
-    text = read_text(path, name)
-    if not text.strip():
-        raise SpecError(name, "", "the file is empty (expected a YAML mapping)")
-    return parse_yaml(text, name)
+    return parse_yaml(read_text(path, name), name)

@@ -125,13 +125,10 @@ def coupled_response(
         lead = np.broadcast_shapes(d.shape[:-3], z.shape[:-1])
         d = np.broadcast_to(d, (*lead, *d.shape[-3:])).copy()
         d[..., handle, handle] += 1j * 2 * np.pi * f * z
-    n = d.shape[-1]
     rhs = np.zeros((*d.shape[:-1], 1), dtype=complex)
     rhs[..., excitation_at, 0] = force
     x = np.linalg.solve(d, rhs)[..., 0]
     v = 1j * 2 * np.pi * f[:, None] * x
-    if v.shape[-1] != n:  # pragma: no cover - solve keeps the shape
-        raise AssertionError("unexpected shape")
     return CoupledResponse(f, v, handle, None if z is None else np.broadcast_to(z, v.shape[:-1]))
 
 

@@ -18,7 +18,7 @@ import numpy.typing as npt
 
 from handarm_cli.criteria import exposure as ex
 from handarm_cli.criteria.bands import third_octave_centres
-from handarm_cli.criteria.gloves import TR_H_LIMIT, TR_M_LIMIT, screen
+from handarm_cli.criteria.gloves import SCREENING_BANDS_HZ, meets_tr_h, meets_tr_m, screen
 from handarm_cli.mechanics.coupling import coupled_response
 from handarm_cli.mechanics.glove import (
     Glove,
@@ -32,9 +32,6 @@ from handarm_cli.mechanics.tool import ToolAxis, ToolModel
 from handarm_cli.studies.couple.hands import NO_HAND, ComplexArray, Hand, outside
 
 FloatArray = npt.NDArray[np.float64]
-
-#: The one-third-octave bands of ISO 10819:2013's two ranges (nominal centres, Hz).
-SCREENING_BANDS_HZ = (25.0, 1250.0)
 
 
 @dataclass(frozen=True)
@@ -414,11 +411,11 @@ class GloveScreeningResult:
 
     @property
     def meets_tr_m(self) -> bool | None:
-        return None if self.tr_m is None else bool(self.tr_m < TR_M_LIMIT)
+        return meets_tr_m(self.tr_m)
 
     @property
     def meets_tr_h(self) -> bool | None:
-        return None if self.tr_h is None else bool(self.tr_h < TR_H_LIMIT)
+        return meets_tr_h(self.tr_h)
 
 
 def screen_glove(
