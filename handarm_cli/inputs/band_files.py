@@ -192,11 +192,15 @@ def load_envelope(path: str | Path) -> Envelope:
     if not text.strip():
         raise SpecError(file, "", "the file is empty")
     if Path(path).suffix.lower() == ".csv":
-        doc = csv_document(text, file)
-    else:
-        doc = parse_yaml(text, file)
+        return build_envelope(csv_document(text, file))
+    return build_envelope(parse_yaml(text, file))
+
+
+def build_envelope(doc: LocatedDocument) -> Envelope:
+    """Validate a parsed envelope (YAML, or CSV through :func:`csv_document`) and build it;
+    its name is the file's stem."""
     validate(doc, REFERENCE)
-    return _envelope(doc, Path(file).stem)
+    return _envelope(doc, Path(doc.file).stem)
 
 
 def envelope_document(env: Envelope, sig: int = 6) -> dict[str, Any]:

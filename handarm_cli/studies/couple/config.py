@@ -14,10 +14,10 @@ from pathlib import Path
 from typing import Any
 
 from handarm_cli.errors import SpecError
-from handarm_cli.inputs.band_files import load_envelope
+from handarm_cli.inputs.band_files import build_envelope, load_envelope
 from handarm_cli.inputs.couple_schema import COUPLE
 from handarm_cli.inputs.ids import load_unique
-from handarm_cli.inputs.model_spec import load_model
+from handarm_cli.inputs.model_spec import build_model
 from handarm_cli.inputs.tool_spec import load_tools
 from handarm_cli.inputs.validate import validate
 from handarm_cli.inputs.yamlio import LocatedDocument, not_a_file, read_yaml
@@ -81,11 +81,8 @@ def resolve(doc: LocatedDocument, base: Path, key: str, bundled: bool = False) -
     return out
 
 
-def is_reference(path: Path) -> bool:
-    """Whether a hand file is a reference envelope (CSV, or YAML with ``provenance``)."""
-    if path.suffix.lower() == ".csv":
-        return True
-    data = read_yaml(path).data
+def _is_reference(data: object) -> bool:
+    """Whether a parsed hand file is a reference envelope (``provenance``, no ``units``)."""
     return isinstance(data, dict) and "provenance" in data and "units" not in data
 
 
@@ -93,9 +90,12 @@ def load_hands(paths: list[Path], labels: dict[str, str] | None = None) -> tuple
     """Hands from model and reference files; ids must be unique (and not ``"none"``)."""
 
     def hand_of(p: str | Path) -> Hand:
-        if is_reference(Path(p)):
+        if Path(p).suffix.lower() == ".csv":
             return reference_hand(load_envelope(p))
-        m: HandArmModel = load_model(p)
+        doc = read_yaml(p)  # once: it says what the file is and is then built
+        if _is_reference(doc.data):
+            return reference_hand(build_envelope(doc))
+        m: HandArmModel = build_model(doc)
         return model_hand(m, (labels or {}).get(m.id) or m.short_name or m.name or m.id)
 
     return load_unique(paths, hand_of, "hand", {NO_HAND: "the tool alone"})
