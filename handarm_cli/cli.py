@@ -43,12 +43,14 @@ def _resolve_model(ref: str) -> Path:
 
 def _report_writer(study: str) -> Any:
     """The report writer of a study (imported only when a report is wanted)."""
-    from handarm_cli.reports import evaluate, fit, sweep
+    from handarm_cli.reports import couple, design, evaluate, fit, sweep
 
     return {
         "evaluate": evaluate.write_report,
         "sweep": sweep.write_sweep_report,
         "fit": fit.write_fit_report,
+        "couple": couple.write_couple_report,
+        "design": design.write_design_report,
     }[study]
 
 

@@ -6,10 +6,7 @@ one line on stderr with exit status 2, and nothing is written.
 
 from __future__ import annotations
 
-import functools
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import click
 
@@ -19,18 +16,12 @@ from handarm_cli.cli import (
     _limit_option,
     _out_option,
     _progress,
+    _report_writer,
     _say,
     _study,
     _where,
 )
 from handarm_cli.errors import SpecError
-
-
-def _couple_report(pdf: bool) -> Callable[[Any, Path], None]:
-    """The report writer of ``handarm couple`` (report.pdf too unless the config says not)."""
-    from handarm_cli.reports.couple import write_couple_report
-
-    return functools.partial(write_couple_report, pdf=pdf)
 
 
 @click.command("couple", short_help="Couple hands to tools: handle vibration, daily exposure.")
@@ -73,7 +64,7 @@ def couple_cmd(
             bar = _progress(work_units(cfg), "pair", "couple")
             run = run_couple(cfg, bar.update)
             bar.close()
-            out = write_couple(run, cfg.output_dir, None if no_report else _couple_report(cfg.pdf))
+            out = write_couple(run, cfg.output_dir, None if no_report else _report_writer("couple"))
     except SpecError as err:
         if bar is not None:
             bar.close()
@@ -87,13 +78,6 @@ def couple_cmd(
         + (f" and {count(len(cfg.gloves), 'glove')}" if cfg.gloves else "")
         + f" -> {_where(out)}"
     )
-
-
-def _design_report(pdf: bool) -> Callable[[Any, Path], None]:
-    """The report writer of ``handarm design`` (design.pdf too unless the config says not)."""
-    from handarm_cli.reports.design import write_design_report
-
-    return functools.partial(write_design_report, pdf=pdf)
 
 
 @click.command("design", short_help="Design an isolated handle against hand models.")
@@ -129,7 +113,7 @@ def design_cmd(
             run = run_design(cfg, factory)
             for b in bars:
                 b.close()
-            out = write_design(run, cfg.output_dir, None if no_report else _design_report(cfg.pdf))
+            out = write_design(run, cfg.output_dir, None if no_report else _report_writer("design"))
     except SpecError as err:
         for b in bars:
             b.close()

@@ -440,8 +440,9 @@ def couple_context(
     }
 
 
-def write_couple_report(run: Any, out_dir: Path, pdf: bool = True) -> None:
-    """Write figures/ (SVG, PNG), index.html and (with ``pdf``) report.pdf into ``out_dir``.
+def write_couple_report(run: Any, out_dir: Path) -> None:
+    """Write figures/ (SVG, PNG), index.html and (config permitting) report.pdf into
+    ``out_dir``.
 
     Parameters
     ----------
@@ -449,9 +450,7 @@ def write_couple_report(run: Any, out_dir: Path, pdf: bool = True) -> None:
         The coupled study; everything shown is computed there.
     out_dir : pathlib.Path
         The (staged) output folder; ``figures/`` is created in it.
-    pdf : bool, optional
-        Whether to print report.pdf (the config's ``report: {pdf: ...}``).
     """
     write_report_files(figure_jobs(run), out_dir, functools.partial(couple_context, run),
                        "index.html", "couple.html.j2",
-                       ("report.pdf", PDF_PARTS) if pdf else None)  # fmt: skip
+                       ("report.pdf", PDF_PARTS) if run.pdf else None)  # fmt: skip

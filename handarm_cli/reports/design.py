@@ -333,8 +333,8 @@ def design_context(
     }  # fmt: skip
 
 
-def write_design_report(run: Any, out_dir: Path, pdf: bool = True) -> None:
-    """Write figures/, design.html and (with ``pdf``) design.pdf into ``out_dir``.
+def write_design_report(run: Any, out_dir: Path) -> None:
+    """Write figures/, design.html and (config permitting) design.pdf into ``out_dir``.
 
     Parameters
     ----------
@@ -343,11 +343,10 @@ def write_design_report(run: Any, out_dir: Path, pdf: bool = True) -> None:
         (:func:`handarm_cli.studies.design.landscape.design_landscape`).
     out_dir : pathlib.Path
         The (staged) output folder; ``figures/`` is created in it.
-    pdf : bool, optional
-        Whether to print design.pdf (the config's ``report: {pdf: ...}``).
     """
     land = design_landscape(run)
     doc = design_document(run)
+    pdf = ("design.pdf", PDF_PARTS) if run.config.pdf else None
     write_report_files(figure_jobs(run, doc, land), out_dir,
                        functools.partial(design_context, run, land), "design.html",
-                       "design.html.j2", ("design.pdf", PDF_PARTS) if pdf else None)  # fmt: skip
+                       "design.html.j2", pdf)  # fmt: skip

@@ -40,6 +40,7 @@ class CoupleRun:
     exposure: Exposure
     results: CoupleResults
     gloves: tuple[Any, ...] = ()  # Glove
+    pdf: bool = True  # the config's report: {pdf: ...}
 
 
 def _n(x: float | None) -> float | None:

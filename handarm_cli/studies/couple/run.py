@@ -56,4 +56,5 @@ def run_couple(config: CoupleConfig, progress: Callable[[int], None] | None = No
         exposure=config.exposure,
         results=results,
         gloves=config.gloves,
+        pdf=config.pdf,
     )
