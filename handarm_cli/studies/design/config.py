@@ -24,6 +24,7 @@ from handarm_cli.studies.config_common import (
     output_origin,
     pdf_flag,
     refuse_other_kind,
+    required_data_file,
     search_settings,
     within_limit,
 )
@@ -109,9 +110,7 @@ def load_design_config(path: str | Path, output_dir: str | Path | None = None) -
     search = search_settings(doc)
     data = doc.data
     base = Path(path).resolve().parent
-    tool_file = Path(data["tool"]) if Path(data["tool"]).is_absolute() else base / data["tool"]
-    if not tool_file.is_file():
-        raise doc.error(("tool",), f"file not found: {data['tool']!r}")
+    tool_file = required_data_file(doc, base, ("tool",))
     tool = load_tool(tool_file)
     hand_files = resolve(doc, base, "models", bundled=True)
     within_limit(len(hand_files), "models", "model files", lambda m: doc.error(("models",), m))
