@@ -14,6 +14,7 @@ from handarm_cli.criteria.suitability import CriteriaSettings
 from handarm_cli.defaults import LIMITS, default
 from handarm_cli.errors import SpecError
 from handarm_cli.inputs.ids import id_schema
+from handarm_cli.inputs.schema_parts import NONNEGATIVE, POSITIVE
 from handarm_cli.inputs.validate import (
     AtMost,
     FileKind,
@@ -32,8 +33,6 @@ from handarm_cli.mechanics.model import AXES
 
 # --- building blocks -----------------------------------------------------------------------
 
-POSITIVE = {"type": "number", "exclusiveMinimum": 0}
-NONNEGATIVE = {"type": "number", "minimum": 0}
 # A frequency in Hz and a grip or feed force in N. Their upper limits (limits['frequency_Hz'],
 # limits['force_N']) are checks (AtMost), not schema maxima: they come after the finiteness
 # step, so that inf reads "must be a finite number", and they name the limit.

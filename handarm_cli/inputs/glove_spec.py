@@ -11,7 +11,7 @@ from typing import Any
 
 from handarm_cli.inputs.checks import AnyPositive, Magnitude
 from handarm_cli.inputs.ids import id_schema, load_unique
-from handarm_cli.inputs.schema_parts import axes_schema, units_schema
+from handarm_cli.inputs.schema_parts import NONNEGATIVE, axes_schema, units_schema
 from handarm_cli.inputs.units import si_factor
 from handarm_cli.inputs.validate import FileKind, validate
 from handarm_cli.inputs.yamlio import LocatedDocument, read_yaml
@@ -19,16 +19,15 @@ from handarm_cli.mechanics.glove import Glove, GloveAxis
 from handarm_cli.mechanics.model import AXES
 
 _QUANTITIES = ("mass", "stiffness", "damping")
-_NONNEG = {"type": "number", "minimum": 0}
 
 _AXIS = {
     "type": "object",
     "required": ["stiffness", "damping"],
     "additionalProperties": False,
     "properties": {
-        "stiffness": {**_NONNEG, "description": "palm material stiffness (units.stiffness)"},
-        "damping": {**_NONNEG, "description": "palm material damping (units.damping)"},
-        "mass": {**_NONNEG, "default": 0, "description": "glove mass moving with the palm"},
+        "stiffness": {**NONNEGATIVE, "description": "palm material stiffness (units.stiffness)"},
+        "damping": {**NONNEGATIVE, "description": "palm material damping (units.damping)"},
+        "mass": {**NONNEGATIVE, "default": 0, "description": "glove mass moving with the palm"},
     },
 }
 

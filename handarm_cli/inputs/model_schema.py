@@ -13,16 +13,14 @@ from typing import Any
 
 from handarm_cli.defaults import LIMITS
 from handarm_cli.inputs.ids import ID_WORDS, id_schema
-from handarm_cli.inputs.schema_parts import axes_schema, units_schema
+from handarm_cli.inputs.schema_parts import NONNEGATIVE, POSITIVE, axes_schema, units_schema
 from handarm_cli.inputs.units import UNITS
 from handarm_cli.inputs.validate import FileKind, Magnitude, OneOf, Ordered, Unique
 from handarm_cli.mechanics.model import STRUCTURES
 
-_NONNEG = {"type": "number", "minimum": 0}
-_POS = {"type": "number", "exclusiveMinimum": 0}
 # masses, elements, dofs, stages, branches of one axis (a modal analysis grows as n^3)
 _MAX_ITEMS = LIMITS["model_list_items"].value
-_NONNEG_LIST = {"type": "array", "items": _NONNEG, "minItems": 1, "maxItems": _MAX_ITEMS}
+_NONNEG_LIST = {"type": "array", "items": NONNEGATIVE, "minItems": 1, "maxItems": _MAX_ITEMS}
 _TEXT_LIST = {"type": "array", "items": {"type": "string"}}
 
 _COMMON_AXIS = {
@@ -59,12 +57,12 @@ _STAGE = {
             "type": "array",
             "minItems": 2,
             "maxItems": 2,
-            "items": {"anyOf": [_POS, {"type": "null"}]},
+            "items": {"anyOf": [POSITIVE, {"type": "null"}]},
             "description": "[low, high]: the stage applies for low < f <= high; null = open",
         },
-        "mass": _NONNEG,
-        "stiffness": _NONNEG,
-        "damping": _NONNEG,
+        "mass": NONNEGATIVE,
+        "stiffness": NONNEGATIVE,
+        "damping": NONNEGATIVE,
     },
 }
 
@@ -95,14 +93,14 @@ _BRANCH = {
     "additionalProperties": False,
     "properties": {
         "name": {"type": "string", "minLength": 1},
-        "mass": _NONNEG,
-        "stiffness": _NONNEG,
-        "damping": _NONNEG,
-        "flexural_rigidity": _POS,
-        "mass_per_length": _POS,
-        "length": _POS,
-        "damping_ratio": _NONNEG,
-        "reference_frequency_Hz": {"anyOf": [_POS, {"const": "pinned-pinned"}]},
+        "mass": NONNEGATIVE,
+        "stiffness": NONNEGATIVE,
+        "damping": NONNEGATIVE,
+        "flexural_rigidity": POSITIVE,
+        "mass_per_length": POSITIVE,
+        "length": POSITIVE,
+        "damping_ratio": NONNEGATIVE,
+        "reference_frequency_Hz": {"anyOf": [POSITIVE, {"const": "pinned-pinned"}]},
     },
 }
 
@@ -144,11 +142,11 @@ _ELEMENT = {
             "description": "[a, b]; b may be 'ground'. With series_stiffness the Kelvin pair is "
             "on the a side and the series spring on the b side.",
         },
-        "stiffness": _NONNEG,
-        "damping": _NONNEG,
-        "series_stiffness": _NONNEG,
-        "stiffness_per_grip": _NONNEG,
-        "damping_per_grip": _NONNEG,
+        "stiffness": NONNEGATIVE,
+        "damping": NONNEGATIVE,
+        "series_stiffness": NONNEGATIVE,
+        "stiffness_per_grip": NONNEGATIVE,
+        "damping_per_grip": NONNEGATIVE,
     },
 }
 
@@ -158,8 +156,8 @@ _DOF = {
     "additionalProperties": False,
     "properties": {
         "name": {"type": "string", "minLength": 1},
-        "mass": _NONNEG,
-        "rotary_inertia": _NONNEG,
+        "mass": NONNEGATIVE,
+        "rotary_inertia": NONNEGATIVE,
     },
 }
 
@@ -201,15 +199,15 @@ _TOP = {
             "properties": {
                 "grip_force_N": {
                     "anyOf": [
-                        _NONNEG,
-                        {"type": "array", "items": _NONNEG},
+                        NONNEGATIVE,
+                        {"type": "array", "items": NONNEGATIVE},
                         {"type": "null"},
                     ]
                 },
                 "grip_force_note": {"type": "string"},
                 "frequency_range_Hz": {
                     "type": "array",
-                    "items": _POS,
+                    "items": POSITIVE,
                     "minItems": 2,
                     "maxItems": 2,
                 },

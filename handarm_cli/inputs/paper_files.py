@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from handarm_cli.inputs.schema_parts import NONNEGATIVE
 from handarm_cli.inputs.validate import FileKind, Pattern, published, validate
 from handarm_cli.inputs.yamlio import read_yaml
 from handarm_cli.mechanics.model import AXES
@@ -27,12 +28,11 @@ class MisprintHypothesis:
     note: str
 
 
-_NONNEG = {"type": "number", "minimum": 0}
 _MODES = {
-    "natural_frequencies_Hz": {"type": "array", "items": _NONNEG},
+    "natural_frequencies_Hz": {"type": "array", "items": NONNEGATIVE},
     "damping_ratios": {
         "title": "a list of damping ratios, or a word (e.g. 'Distributed')",
-        "anyOf": [{"type": "array", "items": _NONNEG}, {"type": "string"}],
+        "anyOf": [{"type": "array", "items": NONNEGATIVE}, {"type": "string"}],
     },
 }
 _STAGE_ENTRY = {"type": "object", "additionalProperties": False, "properties": _MODES}
@@ -41,7 +41,7 @@ _TABLE2_ENTRY = {
     "additionalProperties": False,
     "properties": {
         **_MODES,
-        "deflection_mm": _NONNEG,
+        "deflection_mm": NONNEGATIVE,
         "deflection_basis": {
             "enum": ["whole model", "skeleton held"],
             "default": "whole model",
@@ -90,7 +90,7 @@ def _table2_schema() -> dict[str, Any]:
             "additionalProperties": False,
             "properties": {
                 "source": {"type": "string"},
-                "feed_force_N": _NONNEG,
+                "feed_force_N": NONNEGATIVE,
                 "models": {
                     "type": "object",
                     "title": "a mapping of model id -> axis -> entries",

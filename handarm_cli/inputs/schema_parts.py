@@ -9,6 +9,10 @@ from typing import Any
 from handarm_cli.inputs.units import accepted
 from handarm_cli.mechanics.model import AXES
 
+#: A positive number, a non-negative one.
+POSITIVE: dict[str, Any] = {"type": "number", "exclusiveMinimum": 0}
+NONNEGATIVE: dict[str, Any] = {"type": "number", "minimum": 0}
+
 
 def units_schema(quantities: Iterable[str], required: Iterable[str] = ()) -> dict[str, Any]:
     """A ``units:`` block: each quantity's accepted unit names (docs/model-spec.md)."""

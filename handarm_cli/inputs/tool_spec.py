@@ -24,7 +24,7 @@ from handarm_cli.inputs.checks import (
     SameLength,
 )
 from handarm_cli.inputs.ids import id_length, id_schema, load_unique
-from handarm_cli.inputs.schema_parts import axes_schema, units_schema
+from handarm_cli.inputs.schema_parts import NONNEGATIVE, POSITIVE, axes_schema, units_schema
 from handarm_cli.inputs.units import si_factor
 from handarm_cli.inputs.validate import FileKind, validate
 from handarm_cli.inputs.yamlio import LocatedDocument, read_yaml
@@ -47,10 +47,8 @@ _NAME = {
     "maxLength": 64,
     "title": "a name (a letter, then letters, digits, '_', '-')",
 }
-_POS = {"type": "number", "exclusiveMinimum": 0}
-_NONNEG = {"type": "number", "minimum": 0}
-_POS_LIST = {"type": "array", "items": _POS, "minItems": 1}
-_NONNEG_LIST = {"type": "array", "items": _NONNEG, "minItems": 1}
+_POS_LIST = {"type": "array", "items": POSITIVE, "minItems": 1}
+_NONNEG_LIST = {"type": "array", "items": NONNEGATIVE, "minItems": 1}
 
 _CONNECTION = {
     "type": "object",
@@ -65,8 +63,8 @@ _CONNECTION = {
             "items": {"type": "string"},
             "description": "[mass, mass] or [mass, ground]",
         },
-        "stiffness": _NONNEG,
-        "damping": _NONNEG,
+        "stiffness": NONNEGATIVE,
+        "damping": NONNEGATIVE,
     },
 }
 
@@ -91,7 +89,7 @@ _EXCITATION = {
             "required": ["fundamental_Hz", "force_rms"],
             "additionalProperties": False,
             "properties": {
-                "fundamental_Hz": _POS,
+                "fundamental_Hz": POSITIVE,
                 "force_rms": {
                     **_NONNEG_LIST,
                     "maxItems": MAX_LINES,
@@ -112,7 +110,7 @@ _AXIS = {
             "minProperties": 1,
             "maxProperties": 64,
             "propertyNames": _NAME,
-            "additionalProperties": _POS,
+            "additionalProperties": POSITIVE,
             "description": "name: mass (units.mass); every mass > 0",
         },
         "connections": {"type": "array", "items": _CONNECTION, "maxItems": 256},
