@@ -366,6 +366,22 @@ LIMITS: dict[str, Limit] = {
         "spectral lines of one tool axis: a spectrum, not a time series; 330 x the bundled "
         "tools' largest (6)",
     ),
+    "tool_masses": Limit(
+        64,
+        "",
+        "rigid masses of one tool axis: a tool model is a few bodies, and each line's solve "
+        "grows as the cube of their number",
+    ),
+    "tool_connections": Limit(
+        256,
+        "",
+        "spring-dampers of one tool axis: about four per mass at the mass limit",
+    ),
+    "part_name_length": Limit(
+        64,
+        "characters",
+        "a tool's mass or connection name, shown in tables and the designed tool's notes",
+    ),
     "figures": Limit(
         100,
         "",

@@ -44,7 +44,7 @@ _QUANTITIES = ("mass", "stiffness", "damping", "force")
 _NAME = {
     "type": "string",
     "pattern": "^[A-Za-z][A-Za-z0-9_-]*$",
-    "maxLength": 64,
+    "maxLength": int(LIMITS["part_name_length"].value),
     "title": "a name (a letter, then letters, digits, '_', '-')",
 }
 _POS_LIST = {"type": "array", "items": POSITIVE, "minItems": 1}
@@ -108,12 +108,16 @@ _AXIS = {
         "masses": {
             "type": "object",
             "minProperties": 1,
-            "maxProperties": 64,
+            "maxProperties": int(LIMITS["tool_masses"].value),
             "propertyNames": _NAME,
             "additionalProperties": POSITIVE,
             "description": "name: mass (units.mass); every mass > 0",
         },
-        "connections": {"type": "array", "items": _CONNECTION, "maxItems": 256},
+        "connections": {
+            "type": "array",
+            "items": _CONNECTION,
+            "maxItems": int(LIMITS["tool_connections"].value),
+        },
         "handle": {"type": "string", "description": "the mass the hand grips"},
         "support": {"type": "string", "description": "the mass held statically (optional)"},
         "excitation": _EXCITATION,
