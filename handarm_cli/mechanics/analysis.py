@@ -146,7 +146,9 @@ def analyse_axis(
             note="one mode per stage, listed in stage order; see 'stages'",
         )
         ss = mech.stages[mech.static_stage]
-        st = static_deflection(ss.network.stiffness_matrix(grip_force_n), 0, feed_force_n)
+        net = ss.network
+        st = static_deflection(net.stiffness_matrix(grip_force_n), net.drive, feed_force_n,
+                               net.reaction)  # fmt: skip
         defl, note = st.deflection_m, f"stage {ss.name}: {st.note}"
     else:
         modal = _beams_modes(mech)
