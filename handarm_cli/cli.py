@@ -43,15 +43,17 @@ def _resolve_model(ref: str) -> Path:
 
 def _report_writer(study: str) -> Any:
     """The report writer of a study (imported only when a report is wanted)."""
-    from handarm_cli.reports import couple, design, evaluate, fit, sweep
+    import importlib
 
-    return {
-        "evaluate": evaluate.write_report,
-        "sweep": sweep.write_sweep_report,
-        "fit": fit.write_fit_report,
-        "couple": couple.write_couple_report,
-        "design": design.write_design_report,
+    # only this study's report module: importing the others costs ~0.3 s of every run
+    module, name = {
+        "evaluate": ("evaluate", "write_report"),
+        "sweep": ("sweep", "write_sweep_report"),
+        "fit": ("fit", "write_fit_report"),
+        "couple": ("couple", "write_couple_report"),
+        "design": ("design", "write_design_report"),
     }[study]
+    return getattr(importlib.import_module(f"handarm_cli.reports.{module}"), name)
 
 
 _limit_option = click.option(

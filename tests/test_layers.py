@@ -137,3 +137,19 @@ def test_no_function_over_80_lines():
                 if n > 80:
                     long.append(f"{p.relative_to(PKG)}:{node.lineno} {node.name} ({n} lines)")
     assert not long, "functions over ~80 lines: " + ", ".join(long)
+
+
+def test_a_study_imports_only_its_own_report_module():
+    """The command line takes each study's report writer from one table; asking for one must
+    not import the other reports (couple's and design's pull in their studies: ~0.3 s)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from handarm_cli.cli import _report_writer; _report_writer('evaluate'); "
+        "print(sorted(m for m in sys.modules if m.startswith('handarm_cli.reports.')))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    loaded = set(ast.literal_eval(out.stdout))
+    assert "handarm_cli.reports.evaluate" in loaded
+    assert not loaded & {f"handarm_cli.reports.{m}" for m in ("couple", "design", "fit", "sweep")}
