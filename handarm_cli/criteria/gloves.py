@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from handarm_cli.formatting import hz_range
+
 #: ISO 10819:2013: the M range's one-third-octave band centres (nominal), 25-200 Hz inclusive.
 M_RANGE_HZ = (25.0, 200.0)
 #: ISO 10819:2013: the H range's band centres, 200-1250 Hz inclusive.
@@ -24,6 +26,9 @@ TR_M_LIMIT = 0.90
 TR_H_LIMIT = 0.60
 #: The bands of both ranges together (nominal centres, Hz).
 SCREENING_BANDS_HZ = (M_RANGE_HZ[0], H_RANGE_HZ[1])
+
+#: The two ranges as text, for messages and reports.
+RANGES_TEXT = f"{hz_range(*M_RANGE_HZ)} and {hz_range(*H_RANGE_HZ)}"
 
 #: What this screening is and is not (stated with every TR).
 SCREENING_CAVEAT = (
@@ -74,5 +79,5 @@ def screen(frequency_hz: npt.ArrayLike, transmissibility: npt.ArrayLike) -> Glov
     m = (f >= M_RANGE_HZ[0]) & (f <= M_RANGE_HZ[1])
     h = (f >= H_RANGE_HZ[0]) & (f <= H_RANGE_HZ[1])
     if not np.any(m) or not np.any(h):
-        raise ValueError("the frequencies must cover both ranges (25-200 Hz and 200-1250 Hz)")
+        raise ValueError(f"the frequencies must cover both ranges ({RANGES_TEXT})")
     return GloveScreening(f, tr, float(np.mean(tr[m])), float(np.mean(tr[h])))

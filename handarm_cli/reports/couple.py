@@ -17,7 +17,7 @@ from typing import Any
 from handarm_cli._version import __version__
 from handarm_cli.criteria import exposure as ex
 from handarm_cli.criteria import gloves as gl
-from handarm_cli.formatting import MISSING, human, today
+from handarm_cli.formatting import MISSING, human, hz_range, today
 from handarm_cli.reports.couple_tables import (
     couple_findings,
     daily_rows,
@@ -83,8 +83,8 @@ GLOVE_ASSUMPTIONS = (
     "Exposure is reported at the handle, where ISO 5349 measures it; the palm's a_hv "
     "(transmissibility times the handle acceleration at each line) is information only.",
     "TR is computed with the handle's motion prescribed, at the nominal one-third-octave "
-    "centres 25-1250 Hz; TR_M and TR_H are the arithmetic means over 25-200 Hz and "
-    "200-1250 Hz (both inclusive).",
+    f"centres {gl.SCREENING_BANDS_HZ[0]:g}-{gl.SCREENING_BANDS_HZ[1]:g} Hz; TR_M and TR_H are "
+    f"the arithmetic means over {gl.RANGES_TEXT} (both inclusive).",
 )
 
 
@@ -333,8 +333,9 @@ def _glove_sections(
             "id": g.id, "name": g.name, "axes": axes,
             "figure": _figure(stem, "Transmissibility TR = |a_palm / a_handle| of the glove "
                               "with each hand model, handle motion prescribed; shaded: the "
-                              "ranges of TR_M (25-200 Hz) and TR_H (200-1250 Hz), dashed: their "
-                              "limits.", svgs, src) if stem in stems else None,
+                              f"ranges of TR_M ({hz_range(*gl.M_RANGE_HZ)}) and TR_H "
+                              f"({hz_range(*gl.H_RANGE_HZ)}), dashed: their limits.", svgs, src)
+                              if stem in stems else None,
             "rows": screening_rows(run, g.id, axes, labels),
             "key": verdict_key(counts, g.id),
         })  # fmt: skip
